@@ -1,0 +1,189 @@
+// granular/analysis/rdf.hpp
+//
+// Radial distribution function g(R) of points in a 2D periodic box, exactly as physics.md
+// section 4:
+//
+//   g_b = A count_b / (N_a N_b pi (R_{b+1}^2 - R_b^2)),   A = lx ly,
+//
+// with count_b the number of ordered pairs (i in a, j in b, j != i) whose minimum-image distance
+// lies in [R_b, R_{b+1}). For one point set (a = b, the large-large g_ll of the paper) every
+// unordered pair counts twice and N_a N_b = N^2 (physics.md normalises by N_l^2, not N(N-1):
+// an ideal gas gives g = (N-1)/N). For two sets (g_ls) each cross pair counts once.
+// g is averaged over the sampled frames; the per-bin standard error comes from block averages
+// of the per-frame g (block_average.hpp). R is reported in units of the diameter d given in the
+// options and goes up to half the smaller box side.
+//
+// Cost per sample: N_a N_b / 2 (same set) or N_a N_b pair distances, about 10 flops each;
+// no allocation after the first sample.
+#ifndef GRANULAR_ANALYSIS_RDF_HPP
+#define GRANULAR_ANALYSIS_RDF_HPP
+
+#include "granular/analysis/block_average.hpp"
+#include "granular/analysis/periodic_box.hpp"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+namespace granular::analysis {
+
+struct rdf_options {
+  double diameter = 1.0;        ///< unit of R (the large-sphere diameter d_l), in box units
+  double bin_width = 0.02;      ///< in units of diameter
+  double r_max = 0.0;           ///< in units of diameter; 0: half the smaller side of the first box
+  std::size_t max_blocks = 32;  ///< block averaging (block_average.hpp)
+};
+
+class radial_distribution {
+ public:
+  explicit radial_distribution(rdf_options options = {}) : opt_(options), acc_(1, options.max_blocks) {
+    if (!(opt_.diameter > 0.0)) throw std::invalid_argument("radial_distribution: diameter must be positive");
+    if (!(opt_.bin_width > 0.0)) throw std::invalid_argument("radial_distribution: bin_width must be positive");
+    if (opt_.r_max < 0.0) throw std::invalid_argument("radial_distribution: r_max must be >= 0");
+  }
+
+  /// g of one point set (ordered pairs i != j).
+  void sample(std::span<const Eigen::Vector2d> points, const periodic_box& box, double time = 0.0) {
+    prepare(box, points.size(), points.size());
+    wrap_into(points, box, wa_);
+    std::fill(counts_.begin(), counts_.end(), std::uint64_t{0});
+    const std::size_t n = wa_.size();
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) bin_pair(wa_[i], wa_[j], box, 2);
+    finish_frame(box, n, n, time);
+  }
+
+  /// g_ab of two distinct point sets (each cross pair counted once).
+  void sample(std::span<const Eigen::Vector2d> a, std::span<const Eigen::Vector2d> b, const periodic_box& box,
+              double time = 0.0) {
+    if (a.data() == b.data() && a.size() == b.size()) {
+      sample(a, box, time);
+      return;
+    }
+    prepare(box, a.size(), b.size());
+    wrap_into(a, box, wa_);
+    wrap_into(b, box, wb_);
+    std::fill(counts_.begin(), counts_.end(), std::uint64_t{0});
+    for (const auto& p : wa_)
+      for (const auto& q : wb_) bin_pair(p, q, box, 1);
+    finish_frame(box, a.size(), b.size(), time);
+  }
+
+  void reset() {
+    frames_ = 0;
+    density_sum_ = 0.0;
+    acc_.reset();
+  }
+
+  [[nodiscard]] std::size_t frames() const noexcept { return frames_; }
+  [[nodiscard]] std::size_t bins() const noexcept { return n_bins_; }
+  [[nodiscard]] double bin_width() const noexcept { return opt_.bin_width; }  ///< in units of diameter
+  [[nodiscard]] double r_max() const noexcept { return static_cast<double>(n_bins_) * opt_.bin_width; }
+  [[nodiscard]] const rdf_options& options() const noexcept { return opt_; }
+  [[nodiscard]] double last_time() const noexcept { return last_time_; }
+
+  /// Bin centres R/d.
+  [[nodiscard]] std::vector<double> r_over_d() const {
+    std::vector<double> r(n_bins_);
+    for (std::size_t b = 0; b < n_bins_; ++b) r[b] = (static_cast<double>(b) + 0.5) * opt_.bin_width;
+    return r;
+  }
+  /// Frame-averaged g per bin.
+  [[nodiscard]] std::vector<double> g() const {
+    std::vector<double> out(n_bins_);
+    acc_.mean(out);
+    return out;
+  }
+  /// Block-average standard error of g per bin (NaN with fewer than 2 frames).
+  [[nodiscard]] std::vector<double> g_err() const {
+    std::vector<double> out(n_bins_);
+    acc_.standard_error(out);
+    return out;
+  }
+  /// Running coordination number n(R_{b+1}) = sum_{b' <= b} rho_b g_b' pi (R_{b'+1}^2 - R_b'^2),
+  /// rho_b = N_b / A averaged over frames: the mean number of b-points within R_{b+1} of an a-point.
+  [[nodiscard]] std::vector<double> coordination() const {
+    std::vector<double> out(n_bins_);
+    if (frames_ == 0) return out;
+    const double rho = density_sum_ / static_cast<double>(frames_);
+    const double dr = opt_.bin_width * opt_.diameter;
+    double sum = 0.0;
+    for (std::size_t b = 0; b < n_bins_; ++b) {
+      const double r0 = static_cast<double>(b) * dr, r1 = r0 + dr;
+      sum += rho * acc_.mean(b) * std::numbers::pi * (r1 * r1 - r0 * r0);
+      out[b] = sum;
+    }
+    return out;
+  }
+
+ private:
+  void prepare(const periodic_box& box, std::size_t na, std::size_t nb) {
+    box.validate();
+    if (na == 0 || nb == 0) throw std::invalid_argument("radial_distribution: empty point set");
+    const double half = 0.5 * box.min_side();
+    if (n_bins_ == 0) {
+      const double r_max = opt_.r_max > 0.0 ? opt_.r_max * opt_.diameter : half;
+      if (r_max > half * (1.0 + 1e-12))
+        throw std::invalid_argument("radial_distribution: r_max exceeds half the box side");
+      n_bins_ = static_cast<std::size_t>(std::floor(r_max / (opt_.bin_width * opt_.diameter) + 1e-9));
+      if (n_bins_ == 0) throw std::invalid_argument("radial_distribution: bin_width larger than r_max");
+      counts_.assign(n_bins_, 0);
+      frame_g_.assign(n_bins_, 0.0);
+      acc_.resize(n_bins_);
+    } else if (r_max() * opt_.diameter > half * (1.0 + 1e-12)) {
+      throw std::invalid_argument("radial_distribution: box became smaller than twice r_max");
+    }
+    dr_ = opt_.bin_width * opt_.diameter;
+    inv_dr_ = 1.0 / dr_;
+    r2_max_ = static_cast<double>(n_bins_) * dr_;
+    r2_max_ *= r2_max_;
+  }
+
+  static void wrap_into(std::span<const Eigen::Vector2d> in, const periodic_box& box, std::vector<Eigen::Vector2d>& out) {
+    out.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) out[i] = box.wrap(in[i]);
+  }
+
+  // Wrapped points: |dx| < L, so one conditional shift gives the minimum image.
+  void bin_pair(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const periodic_box& box, std::uint64_t w) noexcept {
+    double dx = q.x() - p.x(), dy = q.y() - p.y();
+    if (dx > 0.5 * box.lx) dx -= box.lx; else if (dx < -0.5 * box.lx) dx += box.lx;
+    if (dy > 0.5 * box.ly) dy -= box.ly; else if (dy < -0.5 * box.ly) dy += box.ly;
+    const double r2 = dx * dx + dy * dy;  // 2 sub, 2 cmp, 3 flops
+    if (r2 >= r2_max_) return;
+    auto b = static_cast<std::size_t>(std::sqrt(r2) * inv_dr_);
+    if (b >= n_bins_) b = n_bins_ - 1;
+    counts_[b] += w;
+  }
+
+  void finish_frame(const periodic_box& box, std::size_t na, std::size_t nb, double time) {
+    const double norm = box.area() / (static_cast<double>(na) * static_cast<double>(nb) * std::numbers::pi);
+    for (std::size_t b = 0; b < n_bins_; ++b) {
+      const double r0 = static_cast<double>(b) * dr_, r1 = r0 + dr_;
+      frame_g_[b] = norm * static_cast<double>(counts_[b]) / (r1 * r1 - r0 * r0);
+    }
+    acc_.add(frame_g_);
+    density_sum_ += static_cast<double>(nb) / box.area();
+    ++frames_;
+    last_time_ = time;
+  }
+
+  rdf_options opt_;
+  block_average acc_;
+  std::size_t n_bins_ = 0, frames_ = 0;
+  double dr_ = 0.0, inv_dr_ = 0.0, r2_max_ = 0.0, density_sum_ = 0.0, last_time_ = 0.0;
+  std::vector<std::uint64_t> counts_;
+  std::vector<double> frame_g_;
+  std::vector<Eigen::Vector2d> wa_, wb_;
+};
+
+}  // namespace granular::analysis
+
+#endif  // GRANULAR_ANALYSIS_RDF_HPP

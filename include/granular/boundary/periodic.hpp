@@ -1,0 +1,39 @@
+#pragma once
+// Periodic boundaries on a compile-time set of axes (bit 0 = x, 1 = y, 2 = z); the other
+// axes are open. Positions are wrapped into [0, L) when the neighbour list is rebuilt;
+// between rebuilds a separation is at most a few skins outside [-L/2, L/2], so the minimum
+// image needs at most one correction per axis (the loop form stays exact for any drift).
+#include <granular/core/types.hpp>
+
+namespace granular {
+
+template <unsigned Mask>
+struct periodic {
+  static constexpr unsigned periodic_mask = Mask;
+  vec3 length = vec3::Ones(); ///< box side on periodic axes [m] (others unused)
+
+  static constexpr bool is_periodic(int axis) { return (Mask >> axis) & 1u; }
+
+  void minimum_image(vec3& d) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!is_periodic(a)) continue;
+      const real L = length[a], h = 0.5 * L;
+      while (d[a] > h) d[a] -= L;
+      while (d[a] < -h) d[a] += L;
+    }
+  }
+  void wrap(vec3& x) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!is_periodic(a)) continue;
+      const real L = length[a];
+      while (x[a] >= L) x[a] -= L;
+      while (x[a] < 0) x[a] += L;
+    }
+  }
+};
+
+using open_boundary = periodic<0u>;
+using periodic_xy = periodic<0b011u>;
+using periodic_xyz = periodic<0b111u>;
+
+} // namespace granular

@@ -1,0 +1,34 @@
+#pragma once
+// What a contact law sees of one contact, and what it returns.
+#include <granular/core/types.hpp>
+
+namespace granular {
+
+/// Geometry and relative motion at a contact between i and j (j may be a wall).
+/// n points from j to i; vn = (v_i - v_j).n (negative while approaching);
+/// vt = relative tangential velocity at the contact point, rotation included:
+///   v_t = v_ij - (v_ij.n) n - (R_i w_i + R_j w_j) x n          (physics.md section 2)
+/// (vt is left zero by the force loop when the law has no friction).
+struct contact_kinematics {
+  real delta;  ///< overlap R_i + R_j - |r_ij| > 0
+  vec3 n;      ///< unit normal, j -> i
+  real vn;     ///< normal relative velocity
+  vec3 vt;     ///< tangential relative velocity
+  real R_eff;  ///< R_i R_j / (R_i + R_j); R_i for a wall
+  real m_eff;  ///< m_i m_j / (m_i + m_j); m_i for a wall
+};
+
+/// Result of a law: force on i is normal * n + tangential (on j the opposite).
+struct contact_force {
+  real normal;     ///< total normal force, damping included (may be < 0 near separation)
+  vec3 tangential; ///< tangential force on i
+};
+
+/// Elastic normal response: force, the stiffness that damping uses, and the contact radius.
+struct normal_response {
+  real force;          ///< elastic normal force F_ne
+  real stiffness;      ///< k_nd = dF_ne/d(delta)-like stiffness used by damping [N/m]
+  real contact_radius; ///< a = sqrt(R_eff delta) for Hertz; 1 for linear laws
+};
+
+} // namespace granular

@@ -1,0 +1,25 @@
+#pragma once
+// Mindlin tangential force with Coulomb limit (physics.md section 2; paper eq. 9):
+//   F_t = -kt a xi - eta_t v_t, |F_t| <= mu |F_n|, a = sqrt(R_eff delta), eta_t = ratio * eta_n.
+#include <granular/contact/mixing.hpp>
+#include <granular/contact/tangential_spring.hpp>
+
+namespace granular {
+
+struct mindlin {
+  static constexpr bool has_history = true;
+  using history_type = vec3; ///< elastic tangential displacement xi
+  struct params {
+    real kt;                   ///< 8 G_eff in Mindlin theory [Pa]
+    real mu;                   ///< Coulomb coefficient
+    real damping_ratio = 1.0;  ///< eta_t / eta_n (LAMMPS: the "1.0" of `mindlin NULL 1.0 mu`)
+    static params from(const contact_coefficients& c) { return {c.kt, c.friction, 1.0}; }
+  };
+  static vec3 force(const params& p, const contact_kinematics& c, const normal_response& nr,
+                    real eta_n, real normal_force, history_type& xi, real dt) {
+    return detail::tangential_spring_force(xi, c, p.kt * nr.contact_radius, p.damping_ratio * eta_n,
+                                           p.mu, normal_force, dt);
+  }
+};
+
+} // namespace granular

@@ -1,0 +1,38 @@
+#pragma once
+// The shared mechanics of a history-dependent tangential spring with a Coulomb limit
+// (Cundall & Strack 1979; LAMMPS pair granular). The spring stiffness k is given by the model:
+// Mindlin uses kt a (no-slip Mindlin 1949 with a = sqrt(R_eff delta)), a linear spring kt.
+//
+// Per step, for an existing contact with stored elastic displacement xi:
+//  1. rotate xi into the current tangent plane, keeping its length (the contact frame turns);
+//  2. xi += v_t dt;
+//  3. trial force F_t = -k xi - eta_t v_t;
+//  4. if |F_t| > mu |F_n|: scale F_t to mu |F_n| and store only the elastic part,
+//     xi = -(F_t + eta_t v_t)/k.
+#include <cmath>
+
+#include <granular/contact/contact_kinematics.hpp>
+
+namespace granular::detail {
+
+inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real k, real eta_t,
+                                    real mu, real normal_force, real dt) {
+  const real xn = xi.dot(c.n);
+  if (xn != 0.0) {
+    const real before = xi.squaredNorm();
+    xi -= xn * c.n;
+    const real after = xi.squaredNorm();
+    xi *= after > 0.0 ? std::sqrt(before / after) : 0.0;
+  }
+  xi += c.vt * dt;
+  vec3 ft = -k * xi - eta_t * c.vt;
+  const real limit = mu * std::abs(normal_force);
+  const real f2 = ft.squaredNorm();
+  if (f2 > limit * limit) {
+    ft *= limit / std::sqrt(f2);
+    xi = -(ft + eta_t * c.vt) / k;
+  }
+  return ft;
+}
+
+} // namespace granular::detail

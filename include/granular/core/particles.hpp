@@ -1,0 +1,66 @@
+#pragma once
+// Particle storage: structure of arrays, one std::vector per field (Cabana/HOOMD layout).
+// Rotational fields (angular velocity, torque, inverse inertia) exist only when the scene's
+// contact law needs them: a frictionless scene carries no storage for them at all.
+#include <cstddef>
+#include <vector>
+
+#include <granular/core/types.hpp>
+
+namespace granular {
+
+/// Angular velocity, torque and 1/I for solid spheres (I = m d^2 / 10 = 2/5 m R^2).
+struct rotational_fields {
+  std::vector<vec3> omega;
+  std::vector<vec3> torque;
+  std::vector<real> inv_inertia;
+};
+/// Placeholder that occupies no storage in a scene without rotation.
+struct no_rotational_fields {};
+
+template <bool Rotation>
+struct particle_store {
+  static constexpr bool has_rotation = Rotation;
+
+  std::vector<vec3> position;
+  std::vector<vec3> velocity;
+  std::vector<vec3> force;
+  std::vector<real> radius;
+  std::vector<real> mass;
+  std::vector<real> inv_mass;
+  std::vector<species_t> species;
+  [[no_unique_address]] std::conditional_t<Rotation, rotational_fields, no_rotational_fields> rotation;
+
+  std::size_t size() const { return position.size(); }
+
+  /// Append a solid sphere of given radius and density; returns its index.
+  index_t add(const vec3& x, const vec3& v, real r, real density, species_t s = 0) {
+    const real m = density * (4.0 / 3.0) * pi * r * r * r;
+    position.push_back(x);
+    velocity.push_back(v);
+    force.push_back(vec3::Zero());
+    radius.push_back(r);
+    mass.push_back(m);
+    inv_mass.push_back(1.0 / m);
+    species.push_back(s);
+    if constexpr (Rotation) {
+      rotation.omega.push_back(vec3::Zero());
+      rotation.torque.push_back(vec3::Zero());
+      rotation.inv_inertia.push_back(1.0 / (0.4 * m * r * r));
+    }
+    return static_cast<index_t>(position.size() - 1);
+  }
+
+  /// Bytes held by the per-particle arrays (capacity, not size).
+  std::size_t memory_bytes() const {
+    std::size_t b = (position.capacity() + velocity.capacity() + force.capacity()) * sizeof(vec3) +
+                    (radius.capacity() + mass.capacity() + inv_mass.capacity()) * sizeof(real) +
+                    species.capacity() * sizeof(species_t);
+    if constexpr (Rotation)
+      b += (rotation.omega.capacity() + rotation.torque.capacity()) * sizeof(vec3) +
+           rotation.inv_inertia.capacity() * sizeof(real);
+    return b;
+  }
+};
+
+} // namespace granular

@@ -1,0 +1,20 @@
+#pragma once
+// Umbrella header: the engine (no FFTW; analysis headers are included on their own).
+#include <granular/boundary/periodic.hpp>
+#include <granular/contact/laws.hpp>
+#include <granular/contact/material.hpp>
+#include <granular/contact/mixing.hpp>
+#include <granular/contact/pair_table.hpp>
+#include <granular/core/concepts.hpp>
+#include <granular/core/errors.hpp>
+#include <granular/core/particles.hpp>
+#include <granular/core/types.hpp>
+#include <granular/integrate/integrate.hpp>
+#include <granular/integrate/velocity_verlet.hpp>
+#include <granular/neighbor/all_pairs.hpp>
+#include <granular/neighbor/verlet_list.hpp>
+#include <granular/observe/observer.hpp>
+#include <granular/scene.hpp>
+#include <granular/simulation.hpp>
+#include <granular/walls/flat_walls.hpp>
+#include <granular/walls/motion.hpp>

@@ -1,0 +1,32 @@
+#pragma once
+// The reference neighbour search: every pair i < j, built once. O(N^2) memory and work per
+// step; for tests and for small scenes (it sees every periodic image through the minimum
+// image of the boundary, like the other searches).
+#include <cstddef>
+
+#include <granular/core/types.hpp>
+#include <granular/neighbor/pair_list.hpp>
+
+namespace granular {
+
+struct all_pairs {
+  template <class Particles, class Bnd>
+  void build(const Particles& p, const Bnd&, pair_list& out) {
+    const std::size_t n = p.size();
+    out.clear(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) out.partner.push_back(static_cast<index_t>(j));
+      out.offset.push_back(static_cast<index_t>(out.partner.size()));
+    }
+    built_for_ = n;
+  }
+  template <class Particles>
+  void mark_built(const Particles& p) { built_for_ = p.size(); }
+  template <class Particles>
+  bool needs_rebuild(const Particles& p) const { return p.size() != built_for_; }
+
+private:
+  std::size_t built_for_ = static_cast<std::size_t>(-1);
+};
+
+} // namespace granular

@@ -1,0 +1,132 @@
+#pragma once
+// Verlet list with a skin, built from cell lists: one grid per species (size class), each
+// with cells fitted to that species' diameter. A sphere of species a looks for partners of
+// species b in b's grid with a stencil just wide enough for R_a + R_b,max + skin, so large
+// spheres never sweep the small spheres' box with huge cells, and small spheres never scan
+// oversized cells (the idea of LAMMPS's `neigh_modify multi`). The list is rebuilt only when
+// some sphere moved more than half the skin since the last build.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include <granular/core/types.hpp>
+#include <granular/neighbor/cell_grid.hpp>
+#include <granular/neighbor/pair_list.hpp>
+
+namespace granular {
+
+struct verlet_list {
+  real skin = 2e-4; ///< extra distance beyond contact [m] (the paper's scene: 0.2 mm)
+
+  verlet_list() = default;
+  explicit verlet_list(real s) : skin(s) {}
+
+  template <class Particles, class Bnd>
+  void build(const Particles& p, const Bnd& bnd, pair_list& out) {
+    const std::size_t n = p.size();
+    out.clear(n);
+    reference_.assign(p.position.begin(), p.position.end());
+    ++builds_;
+    if (n == 0) return;
+
+    // Size classes = species.
+    std::size_t ns = 0;
+    for (auto s : p.species) ns = std::max<std::size_t>(ns, s + 1);
+    members_.resize(ns);
+    r_max_.assign(ns, 0.0);
+    for (auto& m : members_) m.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      members_[p.species[i]].push_back(static_cast<index_t>(i));
+      r_max_[p.species[i]] = std::max(r_max_[p.species[i]], p.radius[i]);
+    }
+
+    // Region: the periodic box, or the bounding box of the spheres on open axes.
+    vec3 lo = vec3::Constant(std::numeric_limits<real>::max()), hi = -lo;
+    for (const auto& x : p.position) { lo = lo.cwiseMin(x); hi = hi.cwiseMax(x); }
+    for (int a = 0; a < 3; ++a)
+      if (Bnd::is_periodic(a)) { lo[a] = 0; hi[a] = bnd.length[a]; }
+
+    grids_.resize(ns);
+    for (std::size_t s = 0; s < ns; ++s) {
+      if (members_[s].empty()) continue;
+      grids_[s].layout(lo, hi, 2 * r_max_[s] + skin, Bnd::periodic_mask);
+      grids_[s].fill(p.position, members_[s]);
+    }
+
+    for (std::size_t i = 0; i < n; ++i) {
+      const vec3& xi = p.position[i];
+      const real ri = p.radius[i];
+      for (std::size_t s = 0; s < ns; ++s) {
+        if (members_[s].empty()) continue;
+        const cell_grid& g = grids_[s];
+        const real reach = ri + r_max_[s] + skin;
+        std::array<int, 3> c0, c1;
+        for (int a = 0; a < 3; ++a) {
+          const int c = static_cast<int>(std::floor((xi[a] - g.origin[a]) / g.size[a]));
+          const int w = static_cast<int>(std::ceil(reach / g.size[a]));
+          if (Bnd::is_periodic(a)) {
+            if (2 * w + 1 >= g.cells[a]) { c0[a] = 0; c1[a] = g.cells[a] - 1; } // whole axis once
+            else { c0[a] = c - w; c1[a] = c + w; }
+          } else {
+            c0[a] = std::max(0, c - w);
+            c1[a] = std::min(g.cells[a] - 1, c + w);
+          }
+        }
+        for (int cz = c0[2]; cz <= c1[2]; ++cz)
+          for (int cy = c0[1]; cy <= c1[1]; ++cy)
+            for (int cx = c0[0]; cx <= c1[0]; ++cx) {
+              const int cell = g.linear(wrap_cell(cx, g.cells[0]), wrap_cell(cy, g.cells[1]),
+                                        wrap_cell(cz, g.cells[2]));
+              for (index_t k = g.start[cell]; k < g.start[cell + 1]; ++k) {
+                const index_t j = g.items[k];
+                if (j <= i) continue;
+                vec3 d = xi - p.position[j];
+                bnd.minimum_image(d);
+                const real cut = ri + p.radius[j] + skin;
+                if (d.squaredNorm() < cut * cut) out.partner.push_back(j);
+              }
+            }
+      }
+      std::sort(out.partner.begin() + out.offset.back(), out.partner.end());
+      out.offset.push_back(static_cast<index_t>(out.partner.size()));
+    }
+  }
+
+  /// True when some sphere moved more than skin/2 since the last build (or a coordinate is
+  /// not finite, so that the caller's rebuild can report it).
+  template <class Particles>
+  bool needs_rebuild(const Particles& p) const {
+    if (reference_.size() != p.size()) return true;
+    const real limit = 0.25 * skin * skin;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!((p.position[i] - reference_[i]).squaredNorm() <= limit)) return true;
+    return false;
+  }
+
+  /// Take the current positions as the reference of a list built elsewhere (a restart).
+  template <class Particles>
+  void mark_built(const Particles& p) { reference_.assign(p.position.begin(), p.position.end()); }
+
+  std::size_t builds() const { return builds_; }
+
+  std::size_t memory_bytes() const {
+    std::size_t b = reference_.capacity() * sizeof(vec3);
+    for (const auto& g : grids_) b += g.memory_bytes();
+    for (const auto& m : members_) b += m.capacity() * sizeof(index_t);
+    return b;
+  }
+
+private:
+  static int wrap_cell(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
+
+  std::vector<vec3> reference_;
+  std::vector<std::vector<index_t>> members_;
+  std::vector<real> r_max_;
+  std::vector<cell_grid> grids_;
+  std::size_t builds_ = 0;
+};
+
+} // namespace granular

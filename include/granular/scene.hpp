@@ -1,0 +1,23 @@
+#pragma once
+// A scene type: the compile-time composition of the policies a simulation is built from.
+//   scene<Law, Walls = no_walls, Boundary = open_boundary, Search = verlet_list,
+//         Integrator = velocity_verlet>
+#include <granular/boundary/periodic.hpp>
+#include <granular/core/concepts.hpp>
+#include <granular/integrate/velocity_verlet.hpp>
+#include <granular/neighbor/verlet_list.hpp>
+#include <granular/walls/flat_walls.hpp>
+
+namespace granular {
+
+template <ContactLaw Law, WallSet Walls = no_walls, Boundary Bnd = open_boundary,
+          class Search = verlet_list, class Integrator = velocity_verlet>
+struct scene {
+  using law = Law;
+  using walls = Walls;
+  using boundary = Bnd;
+  using search = Search;
+  using integrator = Integrator;
+};
+
+} // namespace granular

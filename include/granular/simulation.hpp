@@ -1,0 +1,269 @@
+#pragma once
+// The simulation: owns the particles, the neighbour list, the tangential histories, and the
+// one force loop; composes the scene's policies at compile time. What a scene lacks costs
+// nothing: no friction -> no rotation fields, histories or torque work; no walls -> no wall
+// loop; no observer -> nothing called.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <granular/contact/interaction.hpp>
+#include <granular/contact/pair_table.hpp>
+#include <granular/core/errors.hpp>
+#include <granular/core/particles.hpp>
+#include <granular/neighbor/pair_list.hpp>
+#include <granular/scene.hpp>
+
+namespace granular {
+
+/// Run settings that are not policies.
+struct run_settings {
+  real dt = 3e-7;                    ///< time step [s]
+  vec3 gravity = vec3(0, 0, -9.8);   ///< [m/s^2]
+  real t0 = 0;                       ///< time of step 0; t = t0 + n dt (never accumulated)
+  real overlap_limit = 0.5;          ///< sentinel: stop when delta > this * smaller radius
+  std::int64_t check_interval = 1000; ///< steps between full finite-value checks
+};
+
+template <class Scene>
+class simulation {
+public:
+  using law = typename Scene::law;
+  using walls_type = typename Scene::walls;
+  using boundary_type = typename Scene::boundary;
+  using search_type = typename Scene::search;
+  using integrator = typename Scene::integrator;
+  using params_type = typename law::params;
+  using history_type = typename law::history_type;
+  using particles_type = particle_store<law::has_friction>;
+  static constexpr bool has_friction = law::has_friction;
+  static constexpr std::size_t wall_count = walls_type::count;
+
+  simulation(particles_type particles, pair_table<params_type> pair_params,
+             std::vector<params_type> wall_params, walls_type walls, boundary_type boundary,
+             search_type search, run_settings settings)
+      : p_(std::move(particles)), pair_params_(std::move(pair_params)),
+        wall_params_(std::move(wall_params)), walls_(std::move(walls)),
+        boundary_(std::move(boundary)), search_(std::move(search)), s_(settings) {
+    validate_setup();
+    rebuild();
+    compute_forces();
+  }
+
+  /// Advance one step of velocity Verlet.
+  void step() {
+    const real h = 0.5 * s_.dt;
+    integrator::kick(p_, h);
+    integrator::drift(p_, s_.dt);
+    ++n_;
+    if (search_.needs_rebuild(p_)) rebuild();
+    else if (n_ % s_.check_interval == 0) check_finite();
+    compute_forces();
+    integrator::kick(p_, h);
+  }
+
+  void run(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) step();
+  }
+
+  // --- state ------------------------------------------------------------------------------
+  particles_type& particles() { return p_; }
+  const particles_type& particles() const { return p_; }
+  std::int64_t step_count() const { return n_; }
+  real time() const { return s_.t0 + static_cast<real>(n_) * s_.dt; }
+  real dt() const { return s_.dt; }
+  const run_settings& settings() const { return s_; }
+  const boundary_type& boundary() const { return boundary_; }
+  const walls_type& walls() const { return walls_; }
+  const search_type& search() const { return search_; }
+  const pair_list& pairs() const { return list_; }
+  const pair_table<params_type>& pair_parameters() const { return pair_params_; }
+  const std::vector<params_type>& wall_parameters() const { return wall_params_; }
+
+  /// Tangential histories: one per neighbour-list entry, and one per particle per wall.
+  const std::vector<history_type>& pair_histories() const { return pair_hist_; }
+  const std::array<std::vector<history_type>, wall_count>& wall_histories() const { return wall_hist_; }
+
+  /// Touching sphere-sphere pairs and sphere-wall contacts at the last force evaluation.
+  std::size_t pair_contacts() const { return pair_contacts_; }
+  std::size_t wall_contacts() const { return wall_contacts_; }
+  std::size_t neighbor_builds() const { return builds_; }
+
+  /// Restore a saved state (checkpoint): step counter, neighbour list and histories.
+  void restore(std::int64_t step, pair_list list, std::vector<history_type> pair_hist,
+               std::array<std::vector<history_type>, wall_count> wall_hist) {
+    n_ = step;
+    list_ = std::move(list);
+    pair_hist_ = std::move(pair_hist);
+    wall_hist_ = std::move(wall_hist);
+    search_.mark_built(p_);
+    compute_forces();
+  }
+
+  /// Bytes held per the simulation's own arrays (particles, lists, histories, grids).
+  std::size_t memory_bytes() const {
+    std::size_t b = p_.memory_bytes() + list_.memory_bytes() + old_list_.memory_bytes();
+    if constexpr (has_friction) {
+      b += (pair_hist_.capacity() + old_hist_.capacity()) * sizeof(history_type);
+      for (const auto& w : wall_hist_) b += w.capacity() * sizeof(history_type);
+    }
+    if constexpr (requires { search_.memory_bytes(); }) b += search_.memory_bytes();
+    return b;
+  }
+
+private:
+  void validate_setup() const {
+    const std::size_t n = p_.size();
+    if (!(s_.dt > 0)) throw invalid_parameter("dt = " + std::to_string(s_.dt) + " must be > 0");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(p_.radius[i] > 0) || !(p_.mass[i] > 0))
+        throw invalid_parameter("particle " + std::to_string(i) + " has non-positive radius or mass");
+      if (p_.species[i] >= pair_params_.species())
+        throw invalid_parameter("particle " + std::to_string(i) + " has species " +
+                                std::to_string(p_.species[i]) + " outside the parameter table (0.." +
+                                std::to_string(pair_params_.species() - 1) + ")");
+    }
+    if constexpr (wall_count > 0)
+      if (wall_params_.size() < pair_params_.species())
+        throw invalid_parameter("wall parameter table has " + std::to_string(wall_params_.size()) +
+                                " entries, need one per species (" +
+                                std::to_string(pair_params_.species()) + ")");
+  }
+
+  void check_finite() const {
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite())
+        throw simulation_error(fault::not_finite, n_, static_cast<std::int64_t>(i),
+                               "x = (" + std::to_string(p_.position[i].x()) + ", " +
+                                   std::to_string(p_.position[i].y()) + ", " +
+                                   std::to_string(p_.position[i].z()) + ")");
+  }
+
+  void rebuild() {
+    check_finite();
+    for (auto& x : p_.position) boundary_.wrap(x);
+    std::swap(list_, old_list_);
+    search_.build(p_, boundary_, list_);
+    ++builds_;
+    if constexpr (has_friction) {
+      std::swap(pair_hist_, old_hist_);
+      carry_pair_values(old_list_, old_hist_, list_, pair_hist_, history_type(vec3::Zero()));
+      for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
+    }
+  }
+
+  [[noreturn]] void overlap_fault(index_t i, real delta, real radius, const char* with) const {
+    throw simulation_error(fault::overlap, n_, i,
+                           "overlap " + std::to_string(delta) + " m with " + with + " exceeds " +
+                               std::to_string(s_.overlap_limit) + " x radius " +
+                               std::to_string(radius) + " m (time step too large for the impact speed?)");
+  }
+
+  void compute_forces() {
+    const std::size_t n = p_.size();
+    const real dt = s_.dt;
+    for (std::size_t i = 0; i < n; ++i) p_.force[i] = p_.mass[i] * s_.gravity;
+    if constexpr (has_friction)
+      for (auto& t : p_.rotation.torque) t.setZero();
+
+    // Pair forces over the half list: each pair once, applied to both spheres.
+    std::size_t contacts = 0;
+    real worst = 0, worst_delta = 0, worst_radius = 0;
+    index_t worst_i = 0;
+    [[maybe_unused]] history_type none{};
+    for (std::size_t i = 0; i < n; ++i) {
+      const vec3 xi = p_.position[i];
+      const real ri = p_.radius[i];
+      const species_t si = p_.species[i];
+      for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const index_t j = list_.partner[k];
+        vec3 d = xi - p_.position[j];
+        boundary_.minimum_image(d);
+        const real r2 = d.squaredNorm();
+        const real rs = ri + p_.radius[j];
+        history_type& h = [&]() -> history_type& {
+          if constexpr (has_friction) return pair_hist_[k]; else return none;
+        }();
+        if (r2 >= rs * rs) {
+          if constexpr (has_friction) h.setZero(); // the contact opened: forget it
+          continue;
+        }
+        const contact_result c = sphere_contact<law>(p_, static_cast<index_t>(i), j, d, r2,
+                                                     pair_params_(si, p_.species[j]), h, dt);
+        ++contacts;
+        const real r_min = std::min(ri, p_.radius[j]);
+        if (c.delta > worst * r_min) {
+          worst = c.delta / r_min;
+          worst_delta = c.delta;
+          worst_radius = r_min;
+          worst_i = static_cast<index_t>(i);
+        }
+        p_.force[i] += c.force_i;
+        p_.force[j] -= c.force_i;
+        if constexpr (has_friction) {
+          p_.rotation.torque[i] += c.torque_i;
+          p_.rotation.torque[j] += c.torque_j;
+        }
+      }
+    }
+    pair_contacts_ = contacts;
+    if (worst > s_.overlap_limit) overlap_fault(worst_i, worst_delta, worst_radius, "a sphere");
+
+    if constexpr (wall_count > 0) compute_wall_forces();
+  }
+
+  void compute_wall_forces() {
+    const std::size_t n = p_.size();
+    const real t = time(), dt = s_.dt;
+    std::size_t contacts = 0;
+    [[maybe_unused]] history_type none{};
+    for (std::size_t w = 0; w < wall_count; ++w) {
+      const real zw = walls_.height(w, t), vw = walls_.velocity(w, t);
+      const int side = walls_.side(w);
+      for (std::size_t i = 0; i < n; ++i) {
+        const real dist = side * (p_.position[i].z() - zw);
+        const real ri = p_.radius[i];
+        const real delta = ri - dist;
+        history_type& h = [&]() -> history_type& {
+          if constexpr (has_friction) return wall_hist_[w][i]; else return none;
+        }();
+        if (delta <= 0) {
+          if constexpr (has_friction) h.setZero();
+          continue;
+        }
+        if (dist < 0)
+          throw simulation_error(fault::escaped, n_, static_cast<std::int64_t>(i),
+                                 "centre at z = " + std::to_string(p_.position[i].z()) +
+                                     " m is beyond wall " + std::to_string(w) + " at z = " +
+                                     std::to_string(zw) + " m");
+        if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall");
+        const contact_result c = wall_contact<law>(p_, static_cast<index_t>(i), delta, side, vw,
+                                                   wall_params_[p_.species[i]], h, dt);
+        ++contacts;
+        p_.force[i] += c.force_i;
+        if constexpr (has_friction) p_.rotation.torque[i] += c.torque_i;
+      }
+    }
+    wall_contacts_ = contacts;
+  }
+
+  particles_type p_;
+  pair_table<params_type> pair_params_;
+  std::vector<params_type> wall_params_;
+  walls_type walls_;
+  boundary_type boundary_;
+  search_type search_;
+  run_settings s_;
+  std::int64_t n_ = 0;
+  pair_list list_, old_list_;
+  std::vector<history_type> pair_hist_, old_hist_;
+  std::array<std::vector<history_type>, wall_count> wall_hist_;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0;
+};
+
+} // namespace granular

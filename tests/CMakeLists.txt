@@ -1,0 +1,54 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+include(GranularHeaderCheck)
+
+# Catch2's main is compiled once; every *.test.cpp under tests/ joins one executable.
+add_library(granular_catch_main OBJECT catch_main.cpp)
+target_link_libraries(granular_catch_main PUBLIC Catch2::Catch2)
+
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.cpp)
+add_executable(granular_tests ${test_sources} $<TARGET_OBJECTS:granular_catch_main>)
+target_link_libraries(granular_tests PRIVATE granular::fftw Catch2::Catch2 granular_warnings)
+target_compile_definitions(granular_tests PRIVATE
+  GRANULAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRANULAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+catch_discover_tests(granular_tests PROPERTIES TIMEOUT 600)
+
+# Every public header compiles on its own.
+granular_add_header_check(granular_header_check ${PROJECT_SOURCE_DIR}/include)
+add_test(NAME header_self_containment
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target granular_header_check)
+
+# Compile-fail tests (Eigen's ei_add_failtest idea): each file in compile_fail/ must NOT
+# compile, and the compiler output must contain the concept's diagnostic named in the file's
+# first line as "// expect: <regex>".
+file(GLOB fail_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src IN LISTS fail_sources)
+  get_filename_component(name ${src} NAME_WE)
+  file(STRINGS ${src} first_line LIMIT_COUNT 1)
+  string(REGEX REPLACE "^// expect: " "" expected "${first_line}")
+  add_executable(compile_fail_${name} EXCLUDE_FROM_ALL ${src})
+  target_link_libraries(compile_fail_${name} PRIVATE granular::granular)
+  add_test(NAME compile_fail_${name}
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target compile_fail_${name})
+  set_tests_properties(compile_fail_${name} PROPERTIES WILL_FAIL FALSE
+    PASS_REGULAR_EXPRESSION "${expected}" FAIL_REGULAR_EXPRESSION "Built target compile_fail_${name}")
+endforeach()
+
+# A downstream project finds the installed package with find_package(granular CONFIG).
+add_test(NAME consumer_install
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PROJECT_BINARY_DIR}/consumer_prefix)
+add_test(NAME consumer_build
+  COMMAND ${CMAKE_COMMAND} -E env CMAKE_PREFIX_PATH=${PROJECT_BINARY_DIR}/consumer_prefix
+          ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${PROJECT_BINARY_DIR}/consumer_build
+          --build-generator ${CMAKE_GENERATOR} --test-command consumer_app)
+set_tests_properties(consumer_build PROPERTIES DEPENDS consumer_install FIXTURES_REQUIRED consumer)
+set_tests_properties(consumer_install PROPERTIES FIXTURES_SETUP consumer)
+
+# Example programs are tested through their command lines (tests/cli/*.sh get the build dir).
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script IN LISTS cli_tests)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
+endforeach()
