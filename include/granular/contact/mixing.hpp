@@ -28,7 +28,9 @@ inline real tsuji_polynomial(real e) {
 
 /// Tsuji alpha(e) in a convention: physical multiplies by sqrt(2), which makes a binary
 /// collision rebound with the requested e (within 1% for 0.1 <= e <= 0.9; tested).
+/// The fit leaves poly(1) = 3e-4; in the physical convention e = 1 is exactly elastic.
 inline real tsuji_alpha(real e, convention c) {
+  if (c == convention::physical && e >= 1.0) return 0.0;
   const real p = tsuji_polynomial(e);
   return c == convention::physical ? std::sqrt(2.0) * p : p;
 }

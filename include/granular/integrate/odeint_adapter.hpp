@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <vector>
 
+#include <granular/boundary/periodic.hpp>
 #include <granular/contact/interaction.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/particles.hpp>

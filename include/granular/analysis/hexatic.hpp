@@ -1,0 +1,118 @@
+// granular/analysis/hexatic.hpp
+//
+// Hexatic bond order (physics.md section 4), neighbours from the periodic Voronoi tessellation
+// (voronoi_neighbors.hpp):
+//
+//   psi6_i = (1/n_i) sum_{j in Voronoi(i)} exp(6 i theta_ij),   Psi6 = | (1/N) sum_i psi6_i |,
+//
+// theta_ij the angle of the bond from i to the adjacent image of j against the x axis, and
+// <Psi6> the average over sampled frames with a block-average standard error
+// (block_average.hpp). Uncorrelated disorder gives Psi6 ~ 1/sqrt(N) (the finite-size floor,
+// reported by floor()); a perfect triangular lattice gives 1, a square lattice 0.
+// exp(6 i theta) is computed as ((dx + i dy)/r)^6 (no trigonometric calls).
+#ifndef GRANULAR_ANALYSIS_HEXATIC_HPP
+#define GRANULAR_ANALYSIS_HEXATIC_HPP
+
+#include "granular/analysis/block_average.hpp"
+#include "granular/analysis/periodic_box.hpp"
+#include "granular/analysis/voronoi_neighbors.hpp"
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+namespace granular::analysis {
+
+/// exp(6 i theta) of a bond vector (1 if the bond has zero length).
+[[nodiscard]] inline std::complex<double> bond_phase6(const Eigen::Vector2d& bond) noexcept {
+  const double r = bond.norm();
+  if (r == 0.0) return {1.0, 0.0};
+  const std::complex<double> z(bond.x() / r, bond.y() / r);
+  const std::complex<double> z2 = z * z;
+  return z2 * z2 * z2;
+}
+
+/// Per-particle psi6 from a tessellation (out is resized; 0 for a point without neighbours).
+inline void local_psi6(const periodic_voronoi& tess, std::vector<std::complex<double>>& out) {
+  out.resize(tess.size());
+  for (std::size_t i = 0; i < tess.size(); ++i) {
+    std::complex<double> s{0.0, 0.0};
+    const auto bonds = tess.bonds(i);
+    for (const auto& b : bonds) s += bond_phase6(b);
+    out[i] = bonds.empty() ? std::complex<double>{0.0, 0.0} : s / static_cast<double>(bonds.size());
+  }
+}
+
+/// |(1/N) sum_i psi6_i|.
+[[nodiscard]] inline double global_psi6(std::span<const std::complex<double>> local) noexcept {
+  if (local.empty()) return 0.0;
+  std::complex<double> s{0.0, 0.0};
+  for (const auto& z : local) s += z;
+  return std::abs(s) / static_cast<double>(local.size());
+}
+
+struct hexatic_options {
+  voronoi_options voronoi{};
+  std::size_t max_blocks = 32;  ///< block averaging of the time series
+};
+
+class hexatic_order {
+ public:
+  explicit hexatic_order(hexatic_options options = {})
+      : opt_(options), tess_(options.voronoi), acc_(1, options.max_blocks) {}
+
+  /// Tessellates the frame, computes psi6_i and appends Psi6 to the time series; returns Psi6.
+  double sample(std::span<const Eigen::Vector2d> points, const periodic_box& box, double time = 0.0) {
+    tess_.compute(points, box);
+    local_psi6(tess_, local_);
+    const double psi = global_psi6(local_);
+    times_.push_back(time);
+    values_.push_back(psi);
+    acc_.add(psi);
+    n_ = points.size();
+    return psi;
+  }
+
+  void reset() {
+    times_.clear();
+    values_.clear();
+    acc_.reset();
+  }
+
+  [[nodiscard]] std::size_t frames() const noexcept { return values_.size(); }
+  /// Time series (time as passed to sample(), Psi6).
+  [[nodiscard]] std::span<const double> times() const noexcept { return times_; }
+  [[nodiscard]] std::span<const double> values() const noexcept { return values_; }
+  [[nodiscard]] double last() const noexcept {
+    return values_.empty() ? std::numeric_limits<double>::quiet_NaN() : values_.back();
+  }
+  [[nodiscard]] double mean() const noexcept { return acc_.mean(); }
+  /// Block-average standard error of mean() (NaN with fewer than 2 frames).
+  [[nodiscard]] double standard_error() const noexcept { return acc_.standard_error(); }
+  /// Finite-size floor 1/sqrt(N) of the last frame.
+  [[nodiscard]] double floor() const noexcept {
+    return n_ ? 1.0 / std::sqrt(static_cast<double>(n_)) : std::numeric_limits<double>::quiet_NaN();
+  }
+  /// Per-particle psi6 of the last frame (for colouring snapshots).
+  [[nodiscard]] std::span<const std::complex<double>> local() const noexcept { return local_; }
+  /// The tessellation of the last frame.
+  [[nodiscard]] const periodic_voronoi& tessellation() const noexcept { return tess_; }
+
+ private:
+  hexatic_options opt_;
+  periodic_voronoi tess_;
+  block_average acc_;
+  std::vector<std::complex<double>> local_;
+  std::vector<double> times_, values_;
+  std::size_t n_ = 0;
+};
+
+}  // namespace granular::analysis
+
+#endif  // GRANULAR_ANALYSIS_HEXATIC_HPP
