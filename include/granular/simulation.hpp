@@ -28,6 +28,7 @@ struct run_settings {
   real t0 = 0;                       ///< time of step 0; t = t0 + n dt (never accumulated)
   real overlap_limit = 0.5;          ///< sentinel: stop when delta > this * smaller radius
   std::int64_t check_interval = 1000; ///< steps between full finite-value checks
+  bool wall_lever_full_radius = false; ///< wall torque lever R (LAMMPS) instead of R - delta/2
 };
 
 template <class Scene>
@@ -94,15 +95,44 @@ public:
   std::size_t wall_contacts() const { return wall_contacts_; }
   std::size_t neighbor_builds() const { return builds_; }
 
-  /// Restore a saved state (checkpoint): step counter, neighbour list and histories.
-  void restore(std::int64_t step, pair_list list, std::vector<history_type> pair_hist,
-               std::array<std::vector<history_type>, wall_count> wall_hist) {
-    n_ = step;
-    list_ = std::move(list);
-    pair_hist_ = std::move(pair_hist);
-    wall_hist_ = std::move(wall_hist);
-    search_.mark_built(p_);
-    compute_forces();
+  /// Write the full dynamic state (particles with forces, step counter, neighbour list and
+  /// its reference positions, tangential histories) into an archive: a simulation restored
+  /// from it continues bit-identically.
+  template <class Archive>
+  void save(Archive& a) const {
+    a.put(std::uint64_t{p_.size()});
+    a.put(n_);
+    a.put(p_.position); a.put(p_.velocity); a.put(p_.force);
+    a.put(p_.radius); a.put(p_.mass); a.put(p_.inv_mass); a.put(p_.species);
+    if constexpr (has_friction) {
+      a.put(p_.rotation.omega); a.put(p_.rotation.torque); a.put(p_.rotation.inv_inertia);
+    }
+    a.put(list_.offset); a.put(list_.partner);
+    a.put(pair_hist_);
+    for (const auto& w : wall_hist_) a.put(w);
+    a.put(search_.reference_positions());
+  }
+
+  /// Read a state written by save() (same scene type and particle count).
+  template <class Archive>
+  void load(Archive& a) {
+    std::uint64_t n;
+    a.get(n);
+    if (n != p_.size())
+      throw invalid_parameter("checkpoint holds " + std::to_string(n) + " particles, the scene has " +
+                              std::to_string(p_.size()));
+    a.get(n_);
+    a.get(p_.position); a.get(p_.velocity); a.get(p_.force);
+    a.get(p_.radius); a.get(p_.mass); a.get(p_.inv_mass); a.get(p_.species);
+    if constexpr (has_friction) {
+      a.get(p_.rotation.omega); a.get(p_.rotation.torque); a.get(p_.rotation.inv_inertia);
+    }
+    a.get(list_.offset); a.get(list_.partner);
+    a.get(pair_hist_);
+    for (auto& w : wall_hist_) a.get(w);
+    std::vector<vec3> ref;
+    a.get(ref);
+    search_.set_reference_positions(std::move(ref));
   }
 
   /// Bytes held per the simulation's own arrays (particles, lists, histories, grids).
@@ -243,7 +273,8 @@ private:
                                      std::to_string(zw) + " m");
         if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall");
         const contact_result c = wall_contact<law>(p_, static_cast<index_t>(i), delta, side, vw,
-                                                   wall_params_[p_.species[i]], h, dt);
+                                                   wall_params_[p_.species[i]], h, dt,
+                                                   s_.wall_lever_full_radius);
         ++contacts;
         p_.force[i] += c.force_i;
         if constexpr (has_friction) p_.rotation.torque[i] += c.torque_i;

@@ -6,7 +6,9 @@ Usage:  /usr/bin/python3 tests/lammps/run_references.py [--lmp /usr/bin/lmp] [--
 
 Needs only numpy and a serial `lmp` with the GRANULAR package. Every run is
 `lmp -in <deck> -var ... -log <tmpdir>/log.lammps -screen none`; dumps go to a
-temporary directory that is removed afterwards. All cases together take a few seconds.
+temporary directory that is removed afterwards. All 92 runs take about 40 s on one core.
+Decks: impact_pair.in, impact_wall.in, probe_pair.in, probe_wall.in, probe_rerun.in.
+Check the formulas against the result with tests/lammps/check_model.py.
 
 Model: pair_style granular / fix wall/gran granular with
   hertz/material E e nu  tangential mindlin NULL 1.0 mu  damping tsuji
@@ -308,7 +310,9 @@ def probes(runner):
     slide = [float(fc[s]["fy"][0]) for s in range(N1 + 1)]
     first_slide = next(s for s in range(N1 + 1) if abs(abs(slide[s]) - Fs) < 1e-12 * Fs)
     rev = [float(fc[N1 + k]["fy"][0]) for k in range(1, N2 + 1)]
-    rev_pred = [Fs - 2 * eta_t * vt - k * kt_a * vt * DT for k in range(1, N2 + 1)]
+    # stored elastic part after sliding: k_t a xi = -(F_s dir + eta_t v_t) -> reversed v_t:
+    # F_k = -F_s + 2 eta_t v_t + k (k_t a) v_t dt   (force on sphere 1 along y, v_t = v1y - v2y > 0 before)
+    rev_pred = [-Fs + 2 * eta_t * vt + k * kt_a * vt * DT for k in range(1, N2 + 1)]
     # history rotation: build xi along y for 5 steps, then rotate the line of centres by phi
     phi = 0.2
     r = x2 - x1
@@ -376,7 +380,11 @@ def probes(runner):
     slidew = [float(gc[s]["fx"][0]) for s in range(N1w + 1)]
     first_slide_w = next(s for s in range(N1w + 1) if abs(abs(slidew[s]) - Fsw) < 1e-12 * Fsw)
     revw = [float(gc[N1w + k]["fx"][0]) for k in range(1, N2 + 1)]
-    revw_pred = [Fsw - 2 * eta_tw * vt - k * kt_aw * vt * DT for k in range(1, N2 + 1)]
+    # the second `run` re-initialises fix wall/gran, whose init() maps the damping
+    # coefficient through poly() again: alpha_run2 = poly(poly(e)) (see probe 'rerun')
+    eta_tw2 = eta_tw * poly_alpha(ALPHA) / ALPHA
+    revw_pred = [-Fsw + eta_tw * vt + eta_tw2 * vt + k * kt_aw * vt * DT for k in range(1, N2 + 1)]
+    revw_pred_naive = [-Fsw + 2 * eta_tw * vt + k * kt_aw * vt * DT for k in range(1, N2 + 1)]
     # wiggle: static sphere, wall z = A (1 - cos(w t)), t = (step - step_at_fix_definition) dt
     A, P, NW = 1e-6, 60 * DT, 40
     gg = probe_wall(runner, z0=z0, amp=A, period=P, nsteps=NW)
@@ -409,12 +417,94 @@ def probes(runner):
         "spin_equivalence_rel_diff": spin_w,
         "coulomb": {"steps_stage1": N1w, "first_sliding_step": first_slide_w,
                     "Ft_sliding": slidew[-1], "mu_measured": abs(slidew[-1]) / Fnw,
-                    "reversal_Ft_steps_1_to_3": revw, "reversal_Ft_predicted": revw_pred,
-                    "reversal_rel_err": max(abs(p - q) for p, q in zip(revw, revw_pred)) / Fsw},
+                    "reversal_Ft_steps_1_to_3": revw,
+                    "reversal_Ft_predicted_alpha_run2_poly_poly_e": revw_pred,
+                    "reversal_Ft_predicted_if_alpha_unchanged": revw_pred_naive,
+                    "reversal_rel_err": max(abs(p - q) for p, q in zip(revw, revw_pred)) / Fsw,
+                    "note": "stage 2 is a second `run`; fix wall/gran re-maps its Tsuji coefficient on init"},
         "wiggle": {"amplitude": A, "period": P, "steps": NW,
                    "Fz_steps_0_to_N": [float(gg[s]["fz"][0]) for s in range(NW + 1)],
                    "max_rel_err_by_time_hypothesis": hyp},
     }
+    # ---------------- damping alone above the Coulomb limit with zero history
+    zw = probe_wall(runner, z0=z0, vx=1.0, nsteps=2)
+    zp = probe_pair(runner, vy1=0.5, vy2=-0.5, nsteps=2, **geo)
+    out["zero_history_over_limit"] = {
+        "what": "v_t = 1 m/s so that eta_t v_t > mu |F_n| already at the first evaluation",
+        "wall_Fx_steps_0_1_2": [float(zw[s]["fx"][0]) for s in range(3)],
+        "pair_Fy_steps_0_1_2": [float(zp[s]["fy"][0]) for s in range(3)],
+        "finding": "when the limit is exceeded and the stored history is exactly zero (only possible in the "
+                   "setup evaluation, which does not update the history) LAMMPS sets F_t = 0; once the history "
+                   "is non-zero the force is clamped to mu |F_n|",
+    }
+    # ---------------- several `run` commands: is alpha stable?
+    fr3 = runner.run("probe_rerun.in", d=d, z0=z0, x3=R - delta / 2, vn=vn)
+    Fw = [float(fr3[s]["fz"][0]) for s in range(5)]
+    Fp = [float(-fr3[s]["fx"][1]) for s in range(5)]     # atom 2 at -x: n = -x
+    aw_w = [(F - Fnw) / vn / math.sqrt(m * KN_WALL * aw) for F in Fw]
+    aw_p = [(F - Fn) / vn / math.sqrt(meff * KN_PAIR * a) for F in Fp]
+    out["rerun"] = {
+        "sequence": "step 0 = setup of run 1; steps 1..4 = run 1, run 1, run 1 pre no, run 1",
+        "wall_alpha_by_step": aw_w, "pair_alpha_by_step": aw_p,
+        "poly(e), poly(poly(e)), poly(poly(poly(e)))": [ALPHA, poly_alpha(ALPHA), poly_alpha(poly_alpha(ALPHA))],
+        "finding": "fix wall/gran converts e -> poly(e) in init(), in place, so every `run` without "
+                   "`pre no` maps the wall coefficient again; pair_style granular converts once in pair_coeff",
+    }
+    return out
+
+
+def dt_convergence(runner):
+    """Head-on 1 mm pair and 1 mm wall impact at several dt (T0 = 10.5 steps each)."""
+    out = []
+    for dt in (3e-7, 1e-7, 3e-8, 1e-8):
+        row = {"dt": dt}
+        R = 0.5e-3
+        t0 = T0_STEPS * dt
+        nst = int(round(160 * 3e-7 / dt))
+        fr = runner.run("impact_pair.in", dt=dt, d1=1e-3, d2=1e-3, x1=-R - 0.15 * t0, y1=0.0, x2=R + 0.15 * t0,
+                        y2=0.0, vx1=0.15, vy1=0.0, vx2=-0.15, vy2=0.0, nsteps=nst)
+        last = fr[max(fr)]
+        row["pair_restitution"] = float(-(last["vx"][0] - last["vx"][1]) / SPEED)
+        row["pair_contact_steps"] = sum(1 for s in fr if s > 0 and 2 * R - (fr[s]["x"][1] - fr[s]["x"][0]) > 0)
+        fr = runner.run("impact_wall.in", dt=dt, d=1e-3, x0=0.0, z0=R + SPEED * t0, vx=0.0, vz=-SPEED, nsteps=nst)
+        last = fr[max(fr)]
+        row["wall_restitution"] = float(last["vz"][0] / SPEED)
+        row["wall_contact_steps"] = sum(1 for s in fr if s > 0 and R - fr[s]["z"][0] > 0)
+        out.append(row)
+    return out
+
+
+def phase_scan(runner):
+    """Restitution and contact steps vs. the free-flight time to first touch, T0 = t0/dt."""
+    out = []
+    t0s = [10.0 + k / 10 for k in range(10)]
+    for kind, d1, d2 in (("pair", 1e-3, 1e-3), ("pair", 3e-3, 3e-3), ("pair", 3e-3, 1e-3),
+                         ("wall", 1e-3, None), ("wall", 3e-3, None)):
+        rows = []
+        for T0 in t0s:
+            nst = 160 if d1 < 2e-3 else 300
+            if kind == "pair":
+                R1, R2 = d1 / 2, d2 / 2
+                x1, x2 = -R1 - 0.5 * SPEED * T0 * DT, R2 + 0.5 * SPEED * T0 * DT
+                fr = runner.run("impact_pair.in", d1=d1, d2=d2, x1=x1, y1=0.0, x2=x2, y2=0.0,
+                                vx1=0.5 * SPEED, vy1=0.0, vx2=-0.5 * SPEED, vy2=0.0, nsteps=nst)
+                last = fr[max(fr)]
+                e = -(last["vx"][0] - last["vx"][1]) / SPEED
+                n = sum(1 for s in fr if s > 0 and R1 + R2 - (fr[s]["x"][1] - fr[s]["x"][0]) > 0)
+                rows.append({"T0": T0, "x1": x1, "x2": x2, "restitution": float(e), "contact_steps": n})
+            else:
+                R = d1 / 2
+                z0 = R + SPEED * T0 * DT
+                fr = runner.run("impact_wall.in", d=d1, x0=0.0, z0=z0, vx=0.0, vz=-SPEED, nsteps=nst)
+                last = fr[max(fr)]
+                n = sum(1 for s in fr if s > 0 and R - fr[s]["z"][0] > 0)
+                rows.append({"T0": T0, "z0": z0, "restitution": float(last["vz"][0] / SPEED), "contact_steps": n})
+        es = [r["restitution"] for r in rows]
+        out.append({"kind": kind, "d1": d1, "d2": d2, "rows": rows,
+                    "restitution_min": min(es), "restitution_max": max(es),
+                    "restitution_mean": float(np.mean(es)),
+                    "contact_steps_range": [min(r["contact_steps"] for r in rows),
+                                            max(r["contact_steps"] for r in rows)]})
     return out
 
 
@@ -434,6 +524,9 @@ def main():
         wall_obl = [wall_impact(rn, 1e-3, th, 200) for th in angles]
         pair_obl = [pair_impact(rn, 1e-3, 1e-3, th, 200) for th in angles]
         pr = probes(rn)
+        scan = phase_scan(rn)
+        conv = dt_convergence(rn)
+        pair_obl_unequal = [pair_impact(rn, 3e-3, 1e-3, th, 300) for th in (30.0, 60.0)]
 
     ref = {
         "generator": "tests/lammps/run_references.py",
@@ -466,11 +559,28 @@ def main():
             "k_t_wall = E(2-nu)(1+nu)/4": KT_WALL,
             "alpha = poly(e)": ALPHA,
         },
+        "model_lammps_2021": {
+            "pair_normal": "F_ne = k_n a delta, a = sqrt(R_eff delta), k_n = (4/3)/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j)",
+            "wall_normal": "F_ne = k_n a delta, a = sqrt(R delta), R_eff = R, m_eff = m, k_n = (4/3) E/(2(1-nu))",
+            "damping": "F_nd = -eta v_n, eta = poly(e) sqrt(m_eff k_n a) (no sqrt 2); eta_t = 1.0 eta",
+            "pair_tangential": "k_t = 8/(2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j); F_t = -k_t a xi - eta_t v_tr",
+            "wall_tangential": "k_t = E(2-nu)(1+nu)/4; F_t = -k_t a xi - eta_t v_tr",
+            "v_tr": "pair: v_t - (R_i w_i + R_j w_j) x n; wall: v_t - R w x n, with v_rel = v - v_wall",
+            "history_order": "rotate xi into the tangent plane keeping |xi| (if |xi.n| k_t a > 1e-10 F_s), xi += v_tr dt, then force; no update in the setup call",
+            "coulomb": "F_s = mu |F_ne + F_nd|; if |F_t| > F_s and |xi| != 0: xi = -(F_s F_t/|F_t| + eta_t v_tr)/(k_t a), F_t scaled to F_s; if |xi| == 0: F_t = 0",
+            "torque": "pair: T_i = -(R_i - delta/2) n x F_t, T_j = -(R_j - delta/2) n x F_t; wall: T = -R n x F_t",
+            "wiggle": "z_wall = lo + A - A cos(Omega t_n), v_wall = A Omega sin(Omega t_n), t_n = (step - step_at_fix_definition) dt at the force call of that step",
+            "integrator": "nve/sphere: v += dt/2 f/m, w += dt/2 T/(0.4 m R^2), x += dt v, pair forces, wall forces, second half kick",
+            "quirk_rerun": "fix wall/gran maps its Tsuji coefficient through poly() again on every run without 'pre no'",
+        },
         "head_on_pair": head_on,
         "wall_normal": wall_normal,
         "wall_oblique": wall_obl,
         "pair_oblique": pair_obl,
+        "pair_oblique_unequal": pair_obl_unequal,
         "probes": pr,
+        "phase_scan": scan,
+        "dt_convergence": conv,
         "commands": rn.commands,
     }
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
@@ -505,6 +615,18 @@ def main():
     p("pair rotation rel err (rescaled / projection only):", pr["pair"]["rotation"]["rel_err_rescaled"],
       pr["pair"]["rotation"]["rel_err_projection_only"])
     p("wiggle:", pr["wall"]["wiggle"]["max_rel_err_by_time_hypothesis"])
+    for c in pair_obl_unequal:
+        p("pair oblique 3-1 mm %4.1f deg: e_n=%.7f e_t1=%.7f w1R/vt1=%.7f slip=%.7f steps=%d" %
+          (c["theta_deg"], c["e_n"], c["e_t_sphere1"], c["omega_R_over_vt_sphere1"], c["contact_slip_ratio"],
+           c["contact_steps"]))
+    for c in conv:
+        p("dt %.0e: pair e=%.7f (%d steps)  wall e=%.7f (%d steps)" %
+          (c["dt"], c["pair_restitution"], c["pair_contact_steps"], c["wall_restitution"], c["wall_contact_steps"]))
+    p("rerun alpha wall:", pr["rerun"]["wall_alpha_by_step"], "pair:", pr["rerun"]["pair_alpha_by_step"])
+    for c in scan:
+        p("phase scan %s %g/%s mm: e in [%.6f, %.6f] mean %.6f, contact steps %s" %
+          (c["kind"], c["d1"] * 1e3, c["d2"] and c["d2"] * 1e3, c["restitution_min"], c["restitution_max"],
+           c["restitution_mean"], c["contact_steps_range"]))
 
 
 if __name__ == "__main__":

@@ -14,12 +14,12 @@
 // transformed with one FFTW real-to-complex FFT, and each coefficient is divided by the
 // Gaussian's Fourier transform (Dutt and Rokhlin 1993; Greengard and Lee, SIAM Review 46, 443
 // (2004), "fast Gaussian gridding"). With oversampling 2 and a spreading half-width of
-// `spread` grid cells, tau = pi spread / (3 M^2) and the relative error of rho(k) is about
-// exp(-3 pi spread / 4) times a deconvolution gain of at most exp(pi spread / 12):
-// 1e-11 for the default spread = 12. This is NOT an FFT of a histogram of the points (which
-// would be wrong by the binning's form factor); structure_factor_direct() below is the exact
-// O(N K) reference and tests/analysis/structure_factor.test.cpp compares the two (measured
-// max |S_fft - S_direct| / N ~ 1e-13 .. 1e-12, see docs/analysis.md).
+// `spread` grid cells, tau = pi spread / (3 M^2); truncation and aliasing are exp(-3 pi spread/4)
+// and the deconvolution amplifies them by up to exp(pi spread / 12) at the map's edge, so
+// max |S_fft - S_direct| / max(S_direct, 1) ~ 2 exp(-2 pi spread / 3) (measured: 1e-7 for
+// spread 8, 2e-11 for the default 12, 3e-13 for 14). This is NOT an FFT of a histogram of the
+// points (that would carry the binning's form factor); structure_factor_direct() below is the
+// exact O(N K) reference and tests/analysis/structure_factor.test.cpp compares the two.
 //
 // Cost per sample: N (2 spread)^2 multiply-adds for the spreading (576 N for spread = 12), one
 // real FFT of 4 M_x M_y points, O(K) for the map; no allocation after the first sample. FFTW's

@@ -69,6 +69,7 @@ inline collision_result measure_collision(const collision_spec& s) {
   rs.dt = s.dt;
   rs.gravity.setZero();
   rs.overlap_limit = 0.9;
+  rs.wall_lever_full_radius = s.conv == convention::lammps_2021;
 
   const real vn = s.speed * std::cos(s.angle), vt = s.speed * std::sin(s.angle);
   const real r1 = 0.5 * s.d1, r2 = 0.5 * s.d2;

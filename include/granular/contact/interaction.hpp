@@ -54,10 +54,12 @@ inline contact_result sphere_contact(const Particles& p, index_t i, index_t j, c
 /// Sphere-wall contact with a plane z = z_wall moving at v_wall; side = +1 for a floor
 /// (sphere above), -1 for a lid. The wall is a sphere of infinite radius and mass.
 /// Precondition: delta = R_i - side (z_i - z_wall) > 0.
+/// The torque lever is R_i - delta/2 (to the contact point) or, with `full_radius_lever`,
+/// R_i as LAMMPS's fix wall/gran (2021/2022) uses.
 template <ContactLaw Law, class Particles>
 inline contact_result wall_contact(const Particles& p, index_t i, real delta, int side, real v_wall,
                                    const typename Law::params& prm,
-                                   typename Law::history_type& hist, real dt) {
+                                   typename Law::history_type& hist, real dt, bool full_radius_lever = false) {
   const real Ri = p.radius[i];
   contact_kinematics c;
   c.delta = delta;
@@ -76,7 +78,8 @@ inline contact_result wall_contact(const Particles& p, index_t i, real delta, in
   contact_result out;
   out.force_i = f.normal * c.n + f.tangential;
   out.delta = delta;
-  if constexpr (Law::has_friction) out.torque_i = -(Ri - 0.5 * delta) * c.n.cross(f.tangential);
+  if constexpr (Law::has_friction)
+    out.torque_i = -(full_radius_lever ? Ri : Ri - 0.5 * delta) * c.n.cross(f.tangential);
   return out;
 }
 

@@ -5,6 +5,7 @@
 //
 // Per step, for an existing contact with stored elastic displacement xi:
 //  1. rotate xi into the current tangent plane, keeping its length (the contact frame turns);
+//     skipped when the normal component is negligible, |xi.n| k <= 1e-10 mu |F_n| (as LAMMPS);
 //  2. xi += v_t dt;
 //  3. trial force F_t = -k xi - eta_t v_t;
 //  4. if |F_t| > mu |F_n|: scale F_t to mu |F_n| and store only the elastic part,
@@ -17,8 +18,9 @@ namespace granular::detail {
 
 inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real k, real eta_t,
                                     real mu, real normal_force, real dt) {
+  const real limit = mu * std::abs(normal_force);
   const real xn = xi.dot(c.n);
-  if (xn != 0.0) {
+  if (std::abs(xn) * k > 1e-10 * limit) {
     const real before = xi.squaredNorm();
     xi -= xn * c.n;
     const real after = xi.squaredNorm();
@@ -26,7 +28,6 @@ inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real 
   }
   xi += c.vt * dt;
   vec3 ft = -k * xi - eta_t * c.vt;
-  const real limit = mu * std::abs(normal_force);
   const real f2 = ft.squaredNorm();
   if (f2 > limit * limit) {
     ft *= limit / std::sqrt(f2);

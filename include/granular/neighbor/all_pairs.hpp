@@ -3,6 +3,7 @@
 // step; for tests and for small scenes (it sees every periodic image through the minimum
 // image of the boundary, like the other searches).
 #include <cstddef>
+#include <vector>
 
 #include <granular/core/types.hpp>
 #include <granular/neighbor/pair_list.hpp>
@@ -20,8 +21,9 @@ struct all_pairs {
     }
     built_for_ = n;
   }
-  template <class Particles>
-  void mark_built(const Particles& p) { built_for_ = p.size(); }
+  /// all_pairs keeps no reference positions; only the particle count it was built for.
+  std::vector<vec3> reference_positions() const { return std::vector<vec3>(built_for_); }
+  void set_reference_positions(std::vector<vec3> r) { built_for_ = r.size(); }
   template <class Particles>
   bool needs_rebuild(const Particles& p) const { return p.size() != built_for_; }
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <granular/core/types.hpp>
@@ -106,9 +107,9 @@ struct verlet_list {
     return false;
   }
 
-  /// Take the current positions as the reference of a list built elsewhere (a restart).
-  template <class Particles>
-  void mark_built(const Particles& p) { reference_.assign(p.position.begin(), p.position.end()); }
+  /// Positions at the last build (saved in checkpoints so a restart rebuilds at the same step).
+  const std::vector<vec3>& reference_positions() const { return reference_; }
+  void set_reference_positions(std::vector<vec3> r) { reference_ = std::move(r); }
 
   std::size_t builds() const { return builds_; }
 

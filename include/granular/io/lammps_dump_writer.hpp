@@ -1,0 +1,28 @@
+#pragma once
+// Trajectory frames in LAMMPS text dump format (read by OVITO, LAMMPS read_dump and our
+// structure_analysis): ITEM: ATOMS id type radius x y z vx vy vz. Species s is type s + 1.
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <granular/core/particles.hpp>
+
+namespace granular {
+
+template <bool Rot>
+void write_dump_frame(std::FILE* f, std::int64_t step, const particle_store<Rot>& p, const vec3& lo, const vec3& hi) {
+  std::fprintf(f, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS pp pp ff\n",
+               static_cast<long long>(step), p.size());
+  for (int a = 0; a < 3; ++a) std::fprintf(f, "%.10g %.10g\n", lo[a], hi[a]);
+  std::fputs("ITEM: ATOMS id type radius x y z vx vy vz\n", f);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const vec3& x = p.position[i];
+    const vec3& v = p.velocity[i];
+    std::fprintf(f, "%zu %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", i + 1, int(p.species[i]) + 1, p.radius[i], x.x(),
+                 x.y(), x.z(), v.x(), v.y(), v.z());
+  }
+  if (std::ferror(f)) throw std::runtime_error("error writing a dump frame");
+}
+
+} // namespace granular
