@@ -20,6 +20,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # --- the library: one INTERFACE target ------------------------------------------------------
 add_library(granular INTERFACE)
@@ -39,9 +40,15 @@ add_library(granular::fftw ALIAS granular_fftw)
 set_target_properties(granular_fftw PROPERTIES EXPORT_NAME fftw)
 target_link_libraries(granular_fftw INTERFACE granular PkgConfig::FFTW3)
 
+# PNG snapshots with Cairo are opt-in too: granular::png.
+add_library(granular_png INTERFACE)
+add_library(granular::png ALIAS granular_png)
+set_target_properties(granular_png PROPERTIES EXPORT_NAME png)
+target_link_libraries(granular_png INTERFACE granular PkgConfig::CAIRO)
+
 # --- install and export ----------------------------------------------------------------------
 install(DIRECTORY include/granular DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS granular granular_fftw EXPORT granularTargets)
+install(TARGETS granular granular_fftw granular_png EXPORT granularTargets)
 install(EXPORT granularTargets NAMESPACE granular:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granular)
 configure_package_config_file(cmake/granularConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/granularConfig.cmake
