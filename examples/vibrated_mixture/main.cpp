@@ -76,7 +76,7 @@ struct counts {
 };
 
 /// Every check of physics.md section 1 and issue 3 that can refuse a run before it starts.
-counts validate(const run_config& c, std::vector<std::string>& warnings) {
+counts validate(const run_config& c, std::vector<std::string>& warnings, bool unsafe_dt = false) {
   require_positive("L", c.L);
   require_positive("H", c.H);
   require_positive("d-large", c.d_large);
@@ -123,7 +123,7 @@ counts validate(const run_config& c, std::vector<std::string>& warnings) {
   const double ds = c.d_small * (1 - c.size_spread), ms = c.rho * pi * ds * ds * ds / 6;
   const double v = std::max(2 * c.amplitude * c.omega, 0.5);
   const double tc = hertz_contact_time(k.kn, ds / 4, ms / 2, v);
-  if (c.dt > tc / 5)
+  if (c.dt > tc / 5 && !unsafe_dt)
     refuse("--dt = " + num(c.dt) + " s is above the stability bound t_c/5 = " + num(tc / 5) +
            " s (Hertz contact time of the smallest pair at " + num(v) + " m/s is " + num(tc) + " s)");
   if (c.dt > tc / 15)
@@ -167,7 +167,7 @@ struct run_state {
   }
 };
 
-sim_t make_simulation(const run_config& c, particle_store<true> p) {
+sim_t make_simulation(const run_config& c, particle_store<true> p, bool for_restore) {
   const convention conv = *parse_convention(c.convention);
   const material m{c.E, c.nu, c.e, c.mu, c.rho};
   const std::vector<material> species{m, m};
@@ -179,8 +179,11 @@ sim_t make_simulation(const run_config& c, particle_store<true> p) {
   rs.dt = c.dt;
   rs.gravity = vec3(0, 0, -c.g);
   rs.wall_lever_full_radius = conv == convention::lammps_2021;
-  return sim_t(std::move(p), material_pair_table<law>(species, conv), material_wall_table<law>(species, m, conv),
-               make_slab(c.H, motion), box, verlet_list(c.skin), rs);
+  auto pairs = material_pair_table<law>(species, conv);
+  auto walls = material_wall_table<law>(species, m, conv);
+  if (for_restore)
+    return sim_t(restore_from_checkpoint, std::move(p), pairs, walls, make_slab(c.H, motion), box, verlet_list(c.skin), rs);
+  return sim_t(std::move(p), pairs, walls, make_slab(c.H, motion), box, verlet_list(c.skin), rs);
 }
 
 particle_store<true> initial_particles(run_config& c, const counts& n) {
@@ -207,10 +210,19 @@ particle_store<true> initial_particles(run_config& c, const counts& n) {
       if (a.x.z() - 0.5 * a.diameter < 0 || a.x.z() + 0.5 * a.diameter > c.H)
         refuse(c.init_from + ": atom " + std::to_string(a.id) + " at z = " + num(a.x.z()) +
                " does not fit in the slab 0 < z < H = " + num(c.H));
-      const species_t s = a.type == large_type ? 0 : 1;
-      const index_t i = p.add(x, a.v, 0.5 * a.diameter, a.density, s);
-      (void)i;
+      p.add(x, a.v, 0.5 * a.diameter, a.density, a.type == large_type ? 0 : 1);
     }
+    // The file defines the state point: record it so that checks and summary agree.
+    double sum_d[2] = {0, 0};
+    std::size_t cnt[2] = {0, 0};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      sum_d[p.species[i]] += 2 * p.radius[i];
+      ++cnt[p.species[i]];
+    }
+    c.d_large = sum_d[0] / static_cast<double>(cnt[0]);
+    if (cnt[1]) c.d_small = sum_d[1] / static_cast<double>(cnt[1]);
+    c.phi_large = fraction_2d(cnt[0], c.L, c.d_large);
+    c.phi_small = cnt[1] ? fraction_2d(cnt[1], c.L, c.d_small) : 0.0;
     return p;
   }
   const std::vector<species_spec> sp{{n.large, c.d_large, c.size_spread}, {n.small, c.d_small, c.size_spread}};
@@ -271,7 +283,8 @@ void write_json_atomic(const fs::path& p, const json& j) {
 int main(int argc, char** argv) {
   run_config c;
   std::string resume_dir;
-  bool overwrite = false;
+  bool overwrite = false, unsafe_dt = false;
+  std::int64_t stop_after = 0;
   CLI::App app{"Vibrated, confined binary granular mixture (Nakai & Yoshii). Defaults: a small demo scene; "
                "paper values otherwise (docs/physics.md)."};
   app.set_config("--config", "", "read options from an INI/TOML file");
@@ -306,6 +319,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", c.out, "output directory")->capture_default_str();
   app.add_option("--resume", resume_dir, "continue the run in this directory from its checkpoint");
   app.add_flag("--overwrite", overwrite, "replace an existing run in --out");
+  app.add_option("--stop-after-steps", stop_after,
+                 "pause after this many steps of this invocation (checkpoint, exit 0; continue with --resume)");
+  app.add_flag("--unsafe-dt", unsafe_dt, "skip the time-step stability refusal (for sentinel tests and experts)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -327,19 +343,23 @@ int main(int argc, char** argv) {
       c = nlohmann::json::parse(f).get<run_config>();
       c.out = resume_dir;
     }
-    n = validate(c, warnings);
+    n = validate(c, warnings, unsafe_dt);
     out.dir = c.out;
     if (!resuming && fs::exists(out.dir / "config.json") && !overwrite)
       refuse("--out " + c.out + " already holds a run (config.json); use --resume " + c.out +
              " to continue it or --overwrite to replace it");
-    particle_store<true> p = initial_particles(c, n);
-    if (!c.init_from.empty()) { // counts come from the file
-      n = {0, 0};
-      for (auto s : p.species) (s == 0 ? n.large : n.small)++;
-      warnings.clear();
-      n = validate(c, warnings).large == n.large ? n : n; // L changed: re-run the checks
+    particle_store<true> p;
+    if (resuming) { // placeholders of the right count; the checkpoint holds the state
+      for (std::size_t i = 0; i < n.large + n.small; ++i)
+        p.add(vec3(0, 0, c.H / 2), vec3::Zero(), 0.5 * c.d_small, c.rho, i < n.large ? 0 : 1);
+    } else {
+      p = initial_particles(c, n);
     }
-    sim.emplace(make_simulation(c, std::move(p)));
+    if (!c.init_from.empty() && !resuming) { // the file set L, sizes and counts: check again
+      warnings.clear();
+      n = validate(c, warnings, unsafe_dt);
+    }
+    sim.emplace(make_simulation(c, std::move(p), resuming));
     if (resuming) {
       binary_reader r = read_checkpoint_file((out.dir / "checkpoint.bin").string());
       sim->load(r);
@@ -441,6 +461,7 @@ int main(int argc, char** argv) {
         st.wall_seconds = wall_before + std::chrono::duration<double>(clock::now() - t_start).count();
         checkpoint();
       }
+      if (stop_after > 0 && s - first_step >= stop_after) break;
       if ((s & 1023) == 0) {
         if (g_signal != 0) break;
         const auto now = clock::now();
@@ -471,6 +492,9 @@ int main(int argc, char** argv) {
   const bool finished = rc == 0 && sim->step_count() >= total_steps;
   if (rc == 0) {
     checkpoint();
+    if (!finished && g_signal == 0)
+      std::fprintf(stderr, "vibrated_mixture: paused at step %lld; continue with --resume %s\n",
+                   static_cast<long long>(sim->step_count()), c.out.c_str());
     if (g_signal != 0) {
       std::fprintf(stderr, "vibrated_mixture: interrupted at step %lld; checkpoint written, continue with --resume %s\n",
                    static_cast<long long>(sim->step_count()), c.out.c_str());

@@ -21,6 +21,11 @@
 
 namespace granular {
 
+/// Constructor tag: build the simulation without the initial force evaluation, because its
+/// state is about to be replaced by load() from a checkpoint.
+struct restore_from_checkpoint_t {};
+inline constexpr restore_from_checkpoint_t restore_from_checkpoint{};
+
 /// Run settings that are not policies.
 struct run_settings {
   real dt = 3e-7;                    ///< time step [s]
@@ -54,6 +59,18 @@ public:
     validate_setup();
     rebuild();
     compute_forces();
+  }
+
+  /// As above, but leave forces, lists and histories for load() to fill.
+  simulation(restore_from_checkpoint_t, particles_type particles, pair_table<params_type> pair_params,
+             std::vector<params_type> wall_params, walls_type walls, boundary_type boundary,
+             search_type search, run_settings settings)
+      : p_(std::move(particles)), pair_params_(std::move(pair_params)),
+        wall_params_(std::move(wall_params)), walls_(std::move(walls)),
+        boundary_(std::move(boundary)), search_(std::move(search)), s_(settings) {
+    validate_setup();
+    if constexpr (has_friction)
+      for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
   }
 
   /// Advance one step of velocity Verlet.
@@ -111,6 +128,7 @@ public:
     a.put(pair_hist_);
     for (const auto& w : wall_hist_) a.put(w);
     a.put(search_.reference_positions());
+    a.put(std::uint64_t{builds_});
   }
 
   /// Read a state written by save() (same scene type and particle count).
@@ -133,6 +151,9 @@ public:
     std::vector<vec3> ref;
     a.get(ref);
     search_.set_reference_positions(std::move(ref));
+    std::uint64_t builds;
+    a.get(builds);
+    builds_ = builds;
   }
 
   /// Bytes held per the simulation's own arrays (particles, lists, histories, grids).

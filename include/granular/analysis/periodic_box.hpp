@@ -45,6 +45,13 @@ struct periodic_box {
     return std::abs(lx - o.lx) <= rel * lx && std::abs(ly - o.ly) <= rel * ly;
   }
 
+  /// wrap() that throws std::invalid_argument for a non-finite position (NaN from a blown-up run).
+  [[nodiscard]] Eigen::Vector2d wrap_checked(const Eigen::Vector2d& p) const {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+      throw std::invalid_argument("granular::analysis: non-finite position");
+    return wrap(p);
+  }
+
   [[nodiscard]] static double wrap_coordinate(double x, double l) noexcept {
     double w = x - l * std::floor(x / l);
     if (w >= l) w -= l;  // x slightly below a multiple of l can round up to l

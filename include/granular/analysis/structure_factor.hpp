@@ -292,7 +292,7 @@ class structure_factor {
     const std::size_t w = wx_.size();
     const double sx = static_cast<double>(mrx_) / box_.lx, sy = static_cast<double>(mry_) / box_.ly;
     for (const auto& p0 : points) {
-      const Eigen::Vector2d p = box_.wrap(p0);
+      const Eigen::Vector2d p = box_.wrap_checked(p0);
       weights(p.x() * sx, mrx_, wx_, ix_);
       weights(p.y() * sy, mry_, wy_, iy_);
       for (std::size_t a = 0; a < w; ++a) {  // (2 spread)^2 multiply-adds

@@ -121,7 +121,7 @@ class periodic_voronoi {
     qx_.resize(n);
     qy_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      wrapped_[i] = box_.wrap(points[i]);
+      wrapped_[i] = box_.wrap_checked(points[i]);
       qx_[i] = std::llround(wrapped_[i].x() * sx_) % lqx_;
       qy_[i] = std::llround(wrapped_[i].y() * sy_) % lqy_;
     }

@@ -45,8 +45,11 @@ void write_lammps_data(const std::string& path, const particle_store<Rot>& p, co
     << lo.z() << ' ' << hi.z() << " zlo zhi\n\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const real d = 2 * p.radius[i];
+    // Density to 12 digits: it was entered as a round number, and writing back the mass's
+    // rounding error (999.99999999999977) would make a restart differ by an ulp.
     const real rho = p.mass[i] / (pi * d * d * d / 6.0);
-    f << i + 1 << ' ' << int(p.species[i]) + 1 << ' ' << d << ' ' << rho << ' ' << p.position[i].x() << ' '
+    f << i + 1 << ' ' << int(p.species[i]) + 1 << ' ' << d << ' ' << std::setprecision(12) << rho
+      << std::setprecision(17) << ' ' << p.position[i].x() << ' '
       << p.position[i].y() << ' ' << p.position[i].z() << " 0 0 0\n";
   }
   f << "\nVelocities\n\n";

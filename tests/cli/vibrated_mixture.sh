@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Command-line tests of vibrated_mixture: outputs, refusals, determinism, resume identity,
+# sentinels, data-file round trip, config files. Usage: vibrated_mixture.sh BUILD_DIR SOURCE_DIR
+set -u
+V="$1/examples/vibrated_mixture/vibrated_mixture"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+PY=/usr/bin/python3
+SHORT=(--t-end 0.006 --t-sample 0.002 --sample-every 1000 --checkpoint-every 3000)
+
+# 1. A short run writes every output, and they parse.
+"$V" --out "$T/a" "${SHORT[@]}" 2>"$T/a.err"; rc=$?
+check "[ $rc -eq 0 ]" "short run exit code $rc: $(cat "$T/a.err")"
+for f in summary.json config.json series.csv dump.lammpstrj initial.data snapshot_start.png snapshot_end.png checkpoint.bin; do
+  check "[ -s '$T/a/$f' ]" "missing output $f"
+done
+check "$PY - '$T/a' <<'PYEOF'
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(d + '/summary.json'))
+assert s['particles'] == {'large': 18, 'small': 796}, s['particles']
+assert s['convention'] == 'lammps-2021' and s['steps'] == 20000 and s['finished']
+for sp in ('large', 'small'):
+    for k in ('horizontal', 'vertical'):
+        assert s['temperature'][sp][k] > 0
+rows = list(csv.DictReader(open(d + '/series.csv')))
+assert len(rows) == 20 and float(rows[-1]['time']) > 0.0059
+# dump: frames of 814 atoms with the LAMMPS header
+lines = open(d + '/dump.lammpstrj').read().split('\n')
+heads = [i for i, l in enumerate(lines) if l.startswith('ITEM: ATOMS')]
+assert len(heads) == s['frames'], (len(heads), s['frames'])
+assert lines[heads[0]] == 'ITEM: ATOMS id type radius x y z vx vy vz'
+n = int(lines[heads[0] - 5])
+assert n == 814 and all(len(lines[heads[0] + 1 + k].split()) == 9 for k in range(n))
+assert open(d + '/snapshot_end.png', 'rb').read(8) == b'\x89PNG\r\n\x1a\n'
+PYEOF" "outputs do not parse as expected"
+
+# 2. Same inputs and seed: identical outputs. Another seed: different.
+"$V" --out "$T/b" "${SHORT[@]}" 2>/dev/null
+check "cmp -s '$T/a/dump.lammpstrj' '$T/b/dump.lammpstrj' && cmp -s '$T/a/series.csv' '$T/b/series.csv'" "not deterministic"
+"$V" --out "$T/c" "${SHORT[@]}" --seed 7 2>/dev/null
+check "! cmp -s '$T/a/initial.data' '$T/c/initial.data'" "--seed has no effect"
+
+# 3. An existing run is not overwritten.
+"$V" --out "$T/a" "${SHORT[@]}" 2>"$T/ow.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'already holds a run' '$T/ow.err'" "existing run silently overwritten (rc $rc)"
+
+# 4. Pause and resume: bit-identical to the uninterrupted run.
+"$V" --out "$T/r" "${SHORT[@]}" --stop-after-steps 11111 2>/dev/null
+check "[ ! -e '$T/r/summary.json' ] && [ -s '$T/r/summary.partial.json' ]" "a paused run looks finished"
+"$V" --resume "$T/r" 2>/dev/null
+check "cmp -s '$T/a/dump.lammpstrj' '$T/r/dump.lammpstrj' && cmp -s '$T/a/series.csv' '$T/r/series.csv'" "resumed run differs"
+check "diff <(grep -v -E 'wall_seconds|ns_per|\"out\"' '$T/a/summary.json') <(grep -v -E 'wall_seconds|ns_per|\"out\"' '$T/r/summary.json') >/dev/null" "resumed summary differs"
+
+# 5. SIGINT writes a checkpoint; resuming completes the identical run.
+"$V" --out "$T/s" --t-end 0.08 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null &
+pid=$!; sleep 1.5; kill -INT $pid; wait $pid; rc=$?
+check "[ $rc -eq 130 ] && [ -s '$T/s/checkpoint.bin' ]" "SIGINT did not checkpoint (rc $rc)"
+"$V" --out "$T/s2" --t-end 0.08 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null
+"$V" --resume "$T/s" 2>/dev/null
+check "cmp -s '$T/s/dump.lammpstrj' '$T/s2/dump.lammpstrj'" "resume after SIGINT differs"
+
+# 6. Refusals: exit 2, a message naming the value, and no output left looking valid.
+refuse() { # name, expected message regex, args...
+  local name="$1" re="$2"; shift 2
+  "$V" --out "$T/x_$name" "${SHORT[@]}" "$@" 2>"$T/x.err"; local rc=$?
+  check "[ $rc -eq 2 ] && grep -qE '$re' '$T/x.err' && [ ! -e '$T/x_$name/summary.json' ] && [ ! -e '$T/x_$name/config.json' ]" \
+    "refusal $name: rc $rc, message: $(cat "$T/x.err")"
+}
+refuse low_H 'H = 0.0029.*larger than the largest diameter' --H 0.0029
+refuse neg_size 'd-large = -0.003 must be > 0' --d-large -0.003
+refuse neg_time 'dt = -1e-07 must be > 0' --dt -1e-7
+refuse rcp 'above random close packing' --phi-small 6
+refuse big_dt 'dt = 5e-06 s is above the stability bound' --dt 5e-6
+refuse convention "convention .lammps. is not" --convention lammps
+refuse missing_file "cannot open LAMMPS data file" --init-from "$T/none.data"
+head -n 100 "$T/a/initial.data" > "$T/trunc.data"
+refuse truncated_file "header says 814 atoms" --init-from "$T/trunc.data"
+"$V" --out "$T/w" "${SHORT[@]}" --phi-small 0.5 2>"$T/w.err"
+check "grep -q 'warning: phi_l + phi_s = 0.7 < 1' '$T/w.err'" "no warning outside the paper's regime"
+
+# 7. Sentinel: a deliberately broken time step stops the run with step and particle.
+"$V" --out "$T/f" --t-end 0.01 --t-sample 0 --dt 4e-6 --unsafe-dt 2>"$T/f.err"; rc=$?
+check "[ $rc -eq 3 ] && grep -qE 'stopped: .* at step [0-9]+, particle [0-9]+' '$T/f.err' && [ -s '$T/f/fault.json' ] && [ -s '$T/f/checkpoint_last_good.bin' ] && [ ! -e '$T/f/summary.json' ]" \
+  "sentinel did not stop the broken run (rc $rc): $(tail -2 "$T/f.err")"
+
+# 8. Start from a LAMMPS data file: the same state and the same trajectory.
+"$V" --out "$T/d" "${SHORT[@]}" --init-from "$T/a/initial.data" 2>/dev/null
+check "cmp -s '$T/a/initial.data' '$T/d/initial.data' && cmp -s '$T/a/dump.lammpstrj' '$T/d/dump.lammpstrj'" "data-file start differs"
+
+# 9. A config file sets options (CLI11, INI/TOML).
+printf 'phi-small = 0.9\nseed = 3\nt-end = 0.003\nt-sample = 0.001\nsample-every = 1000\n' > "$T/run.ini"
+"$V" --config "$T/run.ini" --out "$T/cfg" 2>/dev/null
+check "$PY -c \"import json; s=json.load(open('$T/cfg/summary.json')); assert s['parameters']['phi_small']==0.9 and s['parameters']['seed']==3 and s['particles']['small']==716\"" "config file ignored"
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]
