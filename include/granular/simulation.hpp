@@ -225,7 +225,7 @@ private:
     // Pair forces over the half list: each pair once, applied to both spheres.
     std::size_t contacts = 0;
     real worst = 0, worst_delta = 0, worst_radius = 0;
-    index_t worst_i = 0;
+    index_t worst_i = 0, worst_j = 0;
     [[maybe_unused]] history_type none{};
     for (std::size_t i = 0; i < n; ++i) {
       const vec3 xi = p_.position[i];
@@ -253,6 +253,7 @@ private:
           worst_delta = c.delta;
           worst_radius = r_min;
           worst_i = static_cast<index_t>(i);
+          worst_j = j;
         }
         p_.force[i] += c.force_i;
         p_.force[j] -= c.force_i;
@@ -263,7 +264,8 @@ private:
       }
     }
     pair_contacts_ = contacts;
-    if (worst > s_.overlap_limit) overlap_fault(worst_i, worst_delta, worst_radius, "a sphere");
+    if (worst > s_.overlap_limit) overlap_fault(worst_i, worst_delta, worst_radius,
+                                                 ("sphere " + std::to_string(worst_j)).c_str());
 
     if constexpr (wall_count > 0) compute_wall_forces();
   }
