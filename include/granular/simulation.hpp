@@ -49,6 +49,7 @@ public:
   using particles_type = particle_store<law::has_friction>;
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
+  static_assert(wall_count <= 8, "granular::simulation: at most 8 walls (one contact bit each)");
 
   simulation(particles_type particles, pair_table<params_type> pair_params,
              std::vector<params_type> wall_params, walls_type walls, boundary_type boundary,
@@ -71,18 +72,44 @@ public:
     validate_setup();
     if constexpr (has_friction)
       for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
+    derive_touch_flags();
   }
 
-  /// Advance one step of velocity Verlet.
+  /// Advance one step of velocity Verlet. The whole step is three passes: (A) half kick,
+  /// drift, displacement check and force reset per sphere; the pair forces over the list;
+  /// (B) wall forces and the closing half kick per sphere. Fusing the per-sphere work keeps
+  /// each sphere's data in registers/L1 once per pass (the paper's scene is dilute: per-sphere
+  /// work costs as much as pair forces).
   void step() {
-    const real h = 0.5 * s_.dt;
-    integrator::kick(p_, h);
-    integrator::drift(p_, s_.dt);
+    const real h = 0.5 * s_.dt, dt = s_.dt;
+    const std::size_t n = p_.size();
+    const vec3 g = s_.gravity;
+    real max_d2 = 0, sum_d2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      integrator::begin_step(p_, i, h, dt);
+      if constexpr (search_type::tracks_displacement) {
+        const real d2 = (p_.position[i] - search_.reference_position(i)).squaredNorm();
+        max_d2 = d2 > max_d2 ? d2 : max_d2;
+        sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
+      }
+      p_.force[i] = p_.mass[i] * g;
+      if constexpr (has_friction) p_.rotation.torque[i].setZero();
+    }
     ++n_;
-    if (search_.needs_rebuild(p_)) rebuild();
+    if (search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2)) rebuild();
     else if (n_ % s_.check_interval == 0) check_finite();
-    compute_forces();
-    integrator::kick(p_, h);
+    pair_forces();
+    if constexpr (wall_count > 0) {
+      const auto ws = wall_state();
+      std::size_t contacts = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        contacts += wall_forces(i, ws);
+        integrator::end_step(p_, i, h);
+      }
+      wall_contacts_ = contacts;
+    } else {
+      for (std::size_t i = 0; i < n; ++i) integrator::end_step(p_, i, h);
+    }
   }
 
   void run(std::int64_t steps) {
@@ -154,6 +181,7 @@ public:
     std::uint64_t builds;
     a.get(builds);
     builds_ = builds;
+    derive_touch_flags();
   }
 
   /// Bytes held per the simulation's own arrays (particles, lists, histories, grids).
@@ -186,9 +214,14 @@ private:
                                 std::to_string(pair_params_.species()) + ")");
   }
 
+  bool spin_finite(std::size_t i) const {
+    if constexpr (has_friction) return p_.rotation.omega[i].allFinite();
+    else return true;
+  }
+
   void check_finite() const {
     for (std::size_t i = 0; i < p_.size(); ++i)
-      if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite())
+      if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite() || !spin_finite(i))
         throw simulation_error(fault::not_finite, n_, static_cast<std::int64_t>(i),
                                "x = (" + std::to_string(p_.position[i].x()) + ", " +
                                    std::to_string(p_.position[i].y()) + ", " +
@@ -205,6 +238,18 @@ private:
       std::swap(pair_hist_, old_hist_);
       carry_pair_values(old_list_, old_hist_, list_, pair_hist_, history_type(vec3::Zero()));
       for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
+      derive_touch_flags();
+    }
+  }
+
+  void derive_touch_flags() {
+    if constexpr (has_friction) {
+      pair_touch_.resize(pair_hist_.size());
+      for (std::size_t k = 0; k < pair_hist_.size(); ++k) pair_touch_[k] = !pair_hist_[k].isZero(0.0);
+      wall_touch_.assign(p_.size(), 0);
+      for (std::size_t w = 0; w < wall_count; ++w)
+        for (std::size_t i = 0; i < p_.size(); ++i)
+          if (!wall_hist_[w][i].isZero(0.0)) wall_touch_[i] |= static_cast<std::uint8_t>(1u << w);
     }
   }
 
@@ -215,14 +260,25 @@ private:
                                std::to_string(radius) + " m (time step too large for the impact speed?)");
   }
 
+  /// Forces of the current state from scratch (set-up only; step() fuses this work).
   void compute_forces() {
     const std::size_t n = p_.size();
-    const real dt = s_.dt;
     for (std::size_t i = 0; i < n; ++i) p_.force[i] = p_.mass[i] * s_.gravity;
     if constexpr (has_friction)
       for (auto& t : p_.rotation.torque) t.setZero();
+    pair_forces();
+    if constexpr (wall_count > 0) {
+      const auto ws = wall_state();
+      std::size_t contacts = 0;
+      for (std::size_t i = 0; i < n; ++i) contacts += wall_forces(i, ws);
+      wall_contacts_ = contacts;
+    }
+  }
 
-    // Pair forces over the half list: each pair once, applied to both spheres.
+  /// Pair forces over the half list: each pair once, applied to both spheres.
+  void pair_forces() {
+    const std::size_t n = p_.size();
+    const real dt = s_.dt;
     std::size_t contacts = 0;
     real worst = 0, worst_delta = 0, worst_radius = 0;
     index_t worst_i = 0, worst_j = 0;
@@ -230,7 +286,6 @@ private:
     for (std::size_t i = 0; i < n; ++i) {
       const vec3 xi = p_.position[i];
       const real ri = p_.radius[i];
-      const species_t si = p_.species[i];
       for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
         const index_t j = list_.partner[k];
         vec3 d = xi - p_.position[j];
@@ -240,12 +295,17 @@ private:
         history_type& h = [&]() -> history_type& {
           if constexpr (has_friction) return pair_hist_[k]; else return none;
         }();
-        if (r2 >= rs * rs) {
-          if constexpr (has_friction) h.setZero(); // the contact opened: forget it
+        if (!(r2 < rs * rs)) { // (written so that a NaN counts as apart; the sentinel names it)
+          if constexpr (has_friction) // the contact opened: forget it (a byte flag avoids
+            if (pair_touch_[k]) {    // touching 24 bytes of history per pair per step)
+              h.setZero();
+              pair_touch_[k] = 0;
+            }
           continue;
         }
+        if constexpr (has_friction) pair_touch_[k] = 1;
         const contact_result c = sphere_contact<law>(p_, static_cast<index_t>(i), j, d, r2,
-                                                     pair_params_(si, p_.species[j]), h, dt);
+                                                     pair_params_(p_.species[i], p_.species[j]), h, dt);
         ++contacts;
         const real r_min = std::min(ri, p_.radius[j]);
         if (c.delta > worst * r_min) {
@@ -264,46 +324,54 @@ private:
       }
     }
     pair_contacts_ = contacts;
-    if (worst > s_.overlap_limit) overlap_fault(worst_i, worst_delta, worst_radius,
-                                                 ("sphere " + std::to_string(worst_j)).c_str());
-
-    if constexpr (wall_count > 0) compute_wall_forces();
+    if (worst > s_.overlap_limit)
+      overlap_fault(worst_i, worst_delta, worst_radius, ("sphere " + std::to_string(worst_j)).c_str());
   }
 
-  void compute_wall_forces() {
-    const std::size_t n = p_.size();
-    const real t = time(), dt = s_.dt;
+  struct wall_now {
+    real z, v;
+    int side;
+  };
+  /// Wall heights and velocities at the current time (one sin/cos per step).
+  std::array<wall_now, wall_count> wall_state() const {
+    std::array<wall_now, wall_count> ws{};
+    const real t = time();
+    for (std::size_t w = 0; w < wall_count; ++w) ws[w] = {walls_.height(w, t), walls_.velocity(w, t), walls_.side(w)};
+    return ws;
+  }
+
+  /// Forces of every wall on sphere i; returns the number of wall contacts.
+  std::size_t wall_forces(std::size_t i, const std::array<wall_now, wall_count>& ws) {
     std::size_t contacts = 0;
     [[maybe_unused]] history_type none{};
+    const real zi = p_.position[i].z(), ri = p_.radius[i];
     for (std::size_t w = 0; w < wall_count; ++w) {
-      const real zw = walls_.height(w, t), vw = walls_.velocity(w, t);
-      const int side = walls_.side(w);
-      for (std::size_t i = 0; i < n; ++i) {
-        const real dist = side * (p_.position[i].z() - zw);
-        const real ri = p_.radius[i];
-        const real delta = ri - dist;
-        history_type& h = [&]() -> history_type& {
-          if constexpr (has_friction) return wall_hist_[w][i]; else return none;
-        }();
-        if (delta <= 0) {
-          if constexpr (has_friction) h.setZero();
-          continue;
-        }
-        if (dist < 0)
-          throw simulation_error(fault::escaped, n_, static_cast<std::int64_t>(i),
-                                 "centre at z = " + std::to_string(p_.position[i].z()) +
-                                     " m is beyond wall " + std::to_string(w) + " at z = " +
-                                     std::to_string(zw) + " m");
-        if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall");
-        const contact_result c = wall_contact<law>(p_, static_cast<index_t>(i), delta, side, vw,
-                                                   wall_params_[p_.species[i]], h, dt,
-                                                   s_.wall_lever_full_radius);
-        ++contacts;
-        p_.force[i] += c.force_i;
-        if constexpr (has_friction) p_.rotation.torque[i] += c.torque_i;
+      const real dist = ws[w].side * (zi - ws[w].z);
+      const real delta = ri - dist;
+      history_type& h = [&]() -> history_type& {
+        if constexpr (has_friction) return wall_hist_[w][i]; else return none;
+      }();
+      if (!(delta > 0)) {
+        if constexpr (has_friction)
+          if (wall_touch_[i] & (1u << w)) {
+            h.setZero();
+            wall_touch_[i] &= static_cast<std::uint8_t>(~(1u << w));
+          }
+        continue;
       }
+      if constexpr (has_friction) wall_touch_[i] |= static_cast<std::uint8_t>(1u << w);
+      if (dist < 0)
+        throw simulation_error(fault::escaped, n_, static_cast<std::int64_t>(i),
+                               "centre at z = " + std::to_string(zi) + " m is beyond wall " + std::to_string(w) +
+                                   " at z = " + std::to_string(ws[w].z) + " m");
+      if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall");
+      const contact_result c = wall_contact<law>(p_, static_cast<index_t>(i), delta, ws[w].side, ws[w].v,
+                                                 wall_params_[p_.species[i]], h, s_.dt, s_.wall_lever_full_radius);
+      ++contacts;
+      p_.force[i] += c.force_i;
+      if constexpr (has_friction) p_.rotation.torque[i] += c.torque_i;
     }
-    wall_contacts_ = contacts;
+    return contacts;
   }
 
   particles_type p_;
@@ -316,6 +384,9 @@ private:
   std::int64_t n_ = 0;
   pair_list list_, old_list_;
   std::vector<history_type> pair_hist_, old_hist_;
+  // "In contact at the last evaluation" flags, derived from the histories after a rebuild or
+  // a restart (a flag only decides whether a zero history is written again: no numerical effect).
+  std::vector<std::uint8_t> pair_touch_, wall_touch_;
   std::array<std::vector<history_type>, wall_count> wall_hist_;
   std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0;
 };

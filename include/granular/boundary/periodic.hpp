@@ -3,6 +3,8 @@
 // axes are open. Positions are wrapped into [0, L) when the neighbour list is rebuilt;
 // between rebuilds a separation is at most a few skins outside [-L/2, L/2], so the minimum
 // image needs at most one correction per axis (the loop form stays exact for any drift).
+#include <cmath>
+
 #include <granular/core/types.hpp>
 
 namespace granular {
@@ -15,19 +17,22 @@ struct periodic {
   static constexpr bool is_periodic(int axis) { return (Mask >> axis) & 1u; }
 
   void minimum_image(vec3& d) const {
-    for (int a = 0; a < 3; ++a) {
-      if (!is_periodic(a)) continue;
-      const real L = length[a], h = 0.5 * L;
-      while (d[a] > h) d[a] -= L;
-      while (d[a] < -h) d[a] += L;
-    }
+    if constexpr (is_periodic(0)) image_axis(d[0], length[0]);
+    if constexpr (is_periodic(1)) image_axis(d[1], length[1]);
+    if constexpr (is_periodic(2)) image_axis(d[2], length[2]);
+  }
+  static void image_axis(real& d, real L) {
+    const real h = 0.5 * L;
+    while (d > h) d -= L; // at most once between list rebuilds
+    while (d < -h) d += L;
   }
   void wrap(vec3& x) const {
     for (int a = 0; a < 3; ++a) {
-      if (!is_periodic(a)) continue;
+      if (!is_periodic(a) || !std::isfinite(x[a])) continue;
       const real L = length[a];
-      while (x[a] >= L) x[a] -= L;
-      while (x[a] < 0) x[a] += L;
+      x[a] -= L * std::floor(x[a] / L);
+      if (x[a] >= L) x[a] -= L; // rounding of the line above
+      if (x[a] < 0) x[a] = 0;
     }
   }
 };

@@ -55,7 +55,7 @@ public:
         vec3 d = p_.position[i] - p_.position[j];
         bnd_.minimum_image(d);
         const real r2 = d.squaredNorm(), rs = p_.radius[i] + p_.radius[j];
-        if (r2 >= rs * rs) continue;
+        if (!(r2 < rs * rs)) continue;
         const auto c = sphere_contact<Law>(p_, static_cast<index_t>(i), static_cast<index_t>(j), d, r2,
                                            pair_(p_.species[i], p_.species[j]), none, 0.0);
         p_.force[i] += c.force_i;
@@ -65,7 +65,7 @@ public:
       for (std::size_t w = 0; w < Walls::count; ++w)
         for (std::size_t i = 0; i < n; ++i) {
           const real delta = p_.radius[i] - walls_.side(w) * (p_.position[i].z() - walls_.height(w, t));
-          if (delta <= 0) continue;
+          if (!(delta > 0)) continue;
           p_.force[i] += wall_contact<Law>(p_, static_cast<index_t>(i), delta, walls_.side(w),
                                            walls_.velocity(w, t), wall_[p_.species[i]], none, 0.0)
                              .force_i;

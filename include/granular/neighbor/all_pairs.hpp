@@ -24,8 +24,11 @@ struct all_pairs {
   /// all_pairs keeps no reference positions; only the particle count it was built for.
   std::vector<vec3> reference_positions() const { return std::vector<vec3>(built_for_); }
   void set_reference_positions(std::vector<vec3> r) { built_for_ = r.size(); }
+  static constexpr bool tracks_displacement = false;
   template <class Particles>
   bool needs_rebuild(const Particles& p) const { return p.size() != built_for_; }
+  template <class Particles>
+  bool needs_rebuild(const Particles& p, real) const { return needs_rebuild(p); }
 
 private:
   std::size_t built_for_ = static_cast<std::size_t>(-1);

@@ -96,6 +96,15 @@ struct verlet_list {
     }
   }
 
+  /// The simulation measures displacements from these reference positions in its own pass.
+  static constexpr bool tracks_displacement = true;
+  const vec3& reference_position(std::size_t i) const { return reference_[i]; }
+  /// Rebuild when the largest squared displacement since the last build exceeds (skin/2)^2.
+  template <class Particles>
+  bool needs_rebuild(const Particles& p, real max_displacement2) const {
+    return reference_.size() != p.size() || !(max_displacement2 <= 0.25 * skin * skin);
+  }
+
   /// True when some sphere moved more than skin/2 since the last build (or a coordinate is
   /// not finite, so that the caller's rebuild can report it).
   template <class Particles>
