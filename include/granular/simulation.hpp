@@ -77,38 +77,53 @@ public:
 
   /// Advance one step of velocity Verlet. The whole step is three passes: (A) half kick,
   /// drift, displacement check and force reset per sphere; the pair forces over the list;
-  /// (B) wall forces and the closing half kick per sphere. Fusing the per-sphere work keeps
-  /// each sphere's data in registers/L1 once per pass (the paper's scene is dilute: per-sphere
-  /// work costs as much as pair forces).
+  /// (B) wall forces and the closing half kick per sphere. The per-sphere passes work on raw
+  /// arrays (no aliasing between fields) and keep contact work out of line: the paper's scene
+  /// is dilute (about 1% of spheres touch something at a time), so per-sphere work and
+  /// distance checks, not contact forces, set the cost.
   void step() {
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
-    const vec3 g = s_.gravity;
+    auto v = view();
+    const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
     real max_d2 = 0, sum_d2 = 0;
+    const real* __restrict ref = nullptr;
+    if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
     for (std::size_t i = 0; i < n; ++i) {
-      integrator::begin_step(p_, i, h, dt);
+      integrator::begin_step(v, i, h, dt);
       if constexpr (search_type::tracks_displacement) {
-        const real d2 = (p_.position[i] - search_.reference_position(i)).squaredNorm();
+        const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
+                   dz = v.x[3 * i + 2] - ref[3 * i + 2];
+        const real d2 = dx * dx + dy * dy + dz * dz;
         max_d2 = d2 > max_d2 ? d2 : max_d2;
         sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
       }
-      p_.force[i] = p_.mass[i] * g;
-      if constexpr (has_friction) p_.rotation.torque[i].setZero();
+      const real mi = v.m[i];
+      v.f[3 * i] = mi * g[0];
+      v.f[3 * i + 1] = mi * g[1];
+      v.f[3 * i + 2] = mi * g[2];
+      if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
     }
     ++n_;
     if (search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2)) rebuild();
     else if (n_ % s_.check_interval == 0) check_finite();
     pair_forces();
+    v = view();
     if constexpr (wall_count > 0) {
       const auto ws = wall_state();
       std::size_t contacts = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        contacts += wall_forces(i, ws);
-        integrator::end_step(p_, i, h);
+        const real zi = v.x[3 * i + 2], ri = v.r[i];
+        bool touching = false;
+        for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
+        if constexpr (has_friction) touching |= wall_touch_[i] != 0;
+        if (touching || !(zi == zi)) [[unlikely]]
+          contacts += wall_forces(i, ws);
+        integrator::end_step(v, i, h);
       }
       wall_contacts_ = contacts;
     } else {
-      for (std::size_t i = 0; i < n; ++i) integrator::end_step(p_, i, h);
+      for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
     }
   }
 
@@ -214,6 +229,24 @@ private:
                                 std::to_string(pair_params_.species()) + ")");
   }
 
+  /// Raw, non-aliasing pointers to the fields the integrator touches.
+  using view_type = particle_view<has_friction>;
+  view_type view() {
+    view_type v;
+    v.x = p_.position.data()->data();
+    v.v = p_.velocity.data()->data();
+    v.f = p_.force.data()->data();
+    v.m = p_.mass.data();
+    v.inv_m = p_.inv_mass.data();
+    v.r = p_.radius.data();
+    if constexpr (has_friction) {
+      v.w = p_.rotation.omega.data()->data();
+      v.t = p_.rotation.torque.data()->data();
+      v.inv_i = p_.rotation.inv_inertia.data();
+    }
+    return v;
+  }
+
   bool spin_finite(std::size_t i) const {
     if constexpr (has_friction) return p_.rotation.omega[i].allFinite();
     else return true;
@@ -275,58 +308,67 @@ private:
     }
   }
 
-  /// Pair forces over the half list: each pair once, applied to both spheres.
+  /// Pair forces over the half list: each pair once, applied to both spheres. The loop is
+  /// the distance check (about 20 instructions per entry); contacts go out of line.
   void pair_forces() {
     const std::size_t n = p_.size();
-    const real dt = s_.dt;
-    std::size_t contacts = 0;
-    real worst = 0, worst_delta = 0, worst_radius = 0;
-    index_t worst_i = 0, worst_j = 0;
-    [[maybe_unused]] history_type none{};
+    const real* __restrict x = p_.position.data()->data();
+    const real* __restrict r = p_.radius.data();
+    const index_t* __restrict partner = list_.partner.data();
+    const index_t* __restrict offset = list_.offset.data();
+    contacts_ = 0;
+    worst_ = {};
     for (std::size_t i = 0; i < n; ++i) {
-      const vec3 xi = p_.position[i];
-      const real ri = p_.radius[i];
-      for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const index_t j = list_.partner[k];
-        vec3 d = xi - p_.position[j];
+      const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
+      const index_t end = offset[i + 1];
+      for (index_t k = offset[i]; k < end; ++k) {
+        const index_t j = partner[k];
+        vec3 d(xi - x[3 * j], yi - x[3 * j + 1], zi - x[3 * j + 2]);
         boundary_.minimum_image(d);
-        const real r2 = d.squaredNorm();
-        const real rs = ri + p_.radius[j];
-        history_type& h = [&]() -> history_type& {
-          if constexpr (has_friction) return pair_hist_[k]; else return none;
-        }();
-        if (!(r2 < rs * rs)) { // (written so that a NaN counts as apart; the sentinel names it)
-          if constexpr (has_friction) // the contact opened: forget it (a byte flag avoids
-            if (pair_touch_[k]) {    // touching 24 bytes of history per pair per step)
-              h.setZero();
-              pair_touch_[k] = 0;
-            }
-          continue;
-        }
-        if constexpr (has_friction) pair_touch_[k] = 1;
-        const contact_result c = sphere_contact<law>(p_, static_cast<index_t>(i), j, d, r2,
-                                                     pair_params_(p_.species[i], p_.species[j]), h, dt);
-        ++contacts;
-        const real r_min = std::min(ri, p_.radius[j]);
-        if (c.delta > worst * r_min) {
-          worst = c.delta / r_min;
-          worst_delta = c.delta;
-          worst_radius = r_min;
-          worst_i = static_cast<index_t>(i);
-          worst_j = j;
-        }
-        p_.force[i] += c.force_i;
-        p_.force[j] -= c.force_i;
-        if constexpr (has_friction) {
-          p_.rotation.torque[i] += c.torque_i;
-          p_.rotation.torque[j] += c.torque_j;
+        const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const real rs = ri + r[j];
+        if (r2 < rs * rs) [[unlikely]] {
+          sphere_pair(static_cast<index_t>(i), j, k, d, r2);
+        } else if constexpr (has_friction) {
+          // The contact opened (or never was): forget its history. A byte flag avoids
+          // reading 24 bytes of history per pair per step. (A NaN distance lands here as
+          // "apart"; the finite-value sentinel names the sphere.)
+          if (pair_touch_[k]) [[unlikely]] {
+            pair_hist_[k].setZero();
+            pair_touch_[k] = 0;
+          }
         }
       }
     }
-    pair_contacts_ = contacts;
-    if (worst > s_.overlap_limit)
-      overlap_fault(worst_i, worst_delta, worst_radius, ("sphere " + std::to_string(worst_j)).c_str());
+    pair_contacts_ = contacts_;
+    if (worst_.ratio > s_.overlap_limit)
+      overlap_fault(worst_.i, worst_.delta, worst_.radius, ("sphere " + std::to_string(worst_.j)).c_str());
   }
+
+  /// One touching pair: the law, the force and torque on both spheres, the overlap sentinel.
+  [[gnu::noinline]] void sphere_pair(index_t i, index_t j, index_t k, const vec3& d, real r2) {
+    [[maybe_unused]] history_type none{};
+    history_type& h = [&]() -> history_type& {
+      if constexpr (has_friction) return pair_hist_[k]; else return none;
+    }();
+    if constexpr (has_friction) pair_touch_[k] = 1;
+    const contact_result c =
+        sphere_contact<law>(p_, i, j, d, r2, pair_params_(p_.species[i], p_.species[j]), h, s_.dt);
+    ++contacts_;
+    const real r_min = std::min(p_.radius[i], p_.radius[j]);
+    if (c.delta > worst_.ratio * r_min) worst_ = {c.delta / r_min, c.delta, r_min, i, j};
+    p_.force[i] += c.force_i;
+    p_.force[j] -= c.force_i;
+    if constexpr (has_friction) {
+      p_.rotation.torque[i] += c.torque_i;
+      p_.rotation.torque[j] += c.torque_j;
+    }
+  }
+
+  struct worst_overlap {
+    real ratio = 0, delta = 0, radius = 0;
+    index_t i = 0, j = 0;
+  };
 
   struct wall_now {
     real z, v;
@@ -341,7 +383,7 @@ private:
   }
 
   /// Forces of every wall on sphere i; returns the number of wall contacts.
-  std::size_t wall_forces(std::size_t i, const std::array<wall_now, wall_count>& ws) {
+  [[gnu::noinline]] std::size_t wall_forces(std::size_t i, const std::array<wall_now, wall_count>& ws) {
     std::size_t contacts = 0;
     [[maybe_unused]] history_type none{};
     const real zi = p_.position[i].z(), ri = p_.radius[i];
@@ -388,7 +430,8 @@ private:
   // a restart (a flag only decides whether a zero history is written again: no numerical effect).
   std::vector<std::uint8_t> pair_touch_, wall_touch_;
   std::array<std::vector<history_type>, wall_count> wall_hist_;
-  std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0, contacts_ = 0;
+  worst_overlap worst_;
 };
 
 } // namespace granular

@@ -63,4 +63,20 @@ struct particle_store {
   }
 };
 
+/// Raw pointers into a particle_store for hot loops: x, v, f, (w, t) are 3N contiguous reals.
+/// Valid until the store is resized.
+template <bool Rotation>
+struct particle_view {
+  static constexpr bool has_rotation = Rotation;
+  real* __restrict x = nullptr;
+  real* __restrict v = nullptr;
+  real* __restrict f = nullptr;
+  const real* __restrict m = nullptr;
+  const real* __restrict inv_m = nullptr;
+  const real* __restrict r = nullptr;
+  real* __restrict w = nullptr;
+  real* __restrict t = nullptr;
+  const real* __restrict inv_i = nullptr;
+};
+
 } // namespace granular

@@ -11,21 +11,29 @@ namespace granular {
 
 struct velocity_verlet {
   /// Per sphere, first half of a step: v += h F/m (w += h T/I), then x += dt v.
-  template <class Particles>
-  static void begin_step(Particles& p, std::size_t i, real h, real dt) {
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.position[i] += dt * p.velocity[i];
-    if constexpr (Particles::has_rotation)
-      p.rotation.omega[i] += (h * p.rotation.inv_inertia[i]) * p.rotation.torque[i];
+  template <class View>
+  static void begin_step(View& p, std::size_t i, real h, real dt) {
+    const real a = h * p.inv_m[i];
+    for (int k = 0; k < 3; ++k) {
+      const real vk = p.v[3 * i + k] + a * p.f[3 * i + k];
+      p.v[3 * i + k] = vk;
+      p.x[3 * i + k] += dt * vk;
+    }
+    if constexpr (View::has_rotation) {
+      const real b = h * p.inv_i[i];
+      for (int k = 0; k < 3; ++k) p.w[3 * i + k] += b * p.t[3 * i + k];
+    }
   }
   /// Per sphere, after the forces: v += h F/m (w += h T/I).
-  template <class Particles>
-  static void end_step(Particles& p, std::size_t i, real h) {
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    if constexpr (Particles::has_rotation)
-      p.rotation.omega[i] += (h * p.rotation.inv_inertia[i]) * p.rotation.torque[i];
+  template <class View>
+  static void end_step(View& p, std::size_t i, real h) {
+    const real a = h * p.inv_m[i];
+    for (int k = 0; k < 3; ++k) p.v[3 * i + k] += a * p.f[3 * i + k];
+    if constexpr (View::has_rotation) {
+      const real b = h * p.inv_i[i];
+      for (int k = 0; k < 3; ++k) p.w[3 * i + k] += b * p.t[3 * i + k];
+    }
   }
-
   /// v += h F/m and, with rotation, w += h T/I.
   template <class Particles>
   static void kick(Particles& p, real h) {

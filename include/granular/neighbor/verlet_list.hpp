@@ -99,6 +99,7 @@ struct verlet_list {
   /// The simulation measures displacements from these reference positions in its own pass.
   static constexpr bool tracks_displacement = true;
   const vec3& reference_position(std::size_t i) const { return reference_[i]; }
+  const real* reference_data() const { return reference_.data()->data(); }
   /// Rebuild when the largest squared displacement since the last build exceeds (skin/2)^2.
   template <class Particles>
   bool needs_rebuild(const Particles& p, real max_displacement2) const {
