@@ -4,6 +4,7 @@
 //
 // Outputs in --out DIR: summary.json, series.csv, dump.lammpstrj, initial.data (LAMMPS data
 // file of the starting state), snapshot_start.png, snapshot_end.png, checkpoint.bin.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -435,8 +436,16 @@ int main(int argc, char** argv) {
   sim->save(last_good);
   int rc = 0;
   try {
+    // Run in chunks up to the next step at which something happens (sample, dump, checkpoint,
+    // last-good copy, signal/progress check, pause): inside a chunk the step loop is fused.
+    auto next_multiple = [](std::int64_t s, std::int64_t m) { return (s / m + 1) * m; };
     while (sim->step_count() < total_steps) {
-      sim->step();
+      const std::int64_t s0 = sim->step_count();
+      std::int64_t target = std::min({total_steps, next_multiple(s0, c.sample_every), next_multiple(s0, dump_every),
+                                      next_multiple(s0, c.checkpoint_every), next_multiple(s0, 1024),
+                                      next_multiple(s0, 10000)});
+      if (stop_after > 0) target = std::min(target, first_step + stop_after);
+      sim->run(target - s0);
       const std::int64_t s = sim->step_count();
       const bool in_window = sim->time() >= c.t_sample - 0.5 * c.dt;
       if (s % c.sample_every == 0) {

@@ -75,60 +75,67 @@ public:
     derive_touch_flags();
   }
 
-  /// Advance one step of velocity Verlet. The whole step is three passes: (A) half kick,
-  /// drift, displacement check and force reset per sphere; the pair forces over the list;
-  /// (B) wall forces and the closing half kick per sphere. The per-sphere passes work on raw
-  /// arrays (no aliasing between fields) and keep contact work out of line: the paper's scene
-  /// is dilute (about 1% of spheres touch something at a time), so per-sphere work and
-  /// distance checks, not contact forces, set the cost.
-  void step() {
+  /// Advance one step of velocity Verlet.
+  void step() { run(1); }
+
+  /// Advance `steps` steps of velocity Verlet (LAMMPS fix nve/sphere: half kick, drift,
+  /// forces, half kick). Each step is one pass over the spheres plus the pair loop: the
+  /// closing half kick of step n is fused with the opening half kick of step n+1, computed
+  /// as (v + h a) + h a so that the result is bit-identical to separate kicks, however the
+  /// run is split into calls. The pass also does the drift, the displacement check for the
+  /// neighbour list, the force reset and the wall forces (the walls need only the sphere's
+  /// own new position and half-step velocity). The paper's scene is dilute (about 1% of
+  /// spheres touch something at a time), so per-sphere work, not contact forces, sets the
+  /// cost; contacts are handled out of line.
+  void run(std::int64_t steps) {
+    if (steps <= 0) return;
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
-    auto v = view();
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
-    real max_d2 = 0, sum_d2 = 0;
-    const real* __restrict ref = nullptr;
-    if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
-    for (std::size_t i = 0; i < n; ++i) {
-      integrator::begin_step(v, i, h, dt);
-      if constexpr (search_type::tracks_displacement) {
-        const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
-                   dz = v.x[3 * i + 2] - ref[3 * i + 2];
-        const real d2 = dx * dx + dy * dy + dz * dz;
-        max_d2 = d2 > max_d2 ? d2 : max_d2;
-        sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
-      }
-      const real mi = v.m[i];
-      v.f[3 * i] = mi * g[0];
-      v.f[3 * i + 1] = mi * g[1];
-      v.f[3 * i + 2] = mi * g[2];
-      if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
-    }
-    ++n_;
-    if (search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2)) rebuild();
-    else if (n_ % s_.check_interval == 0) check_finite();
-    pair_forces();
-    v = view();
-    if constexpr (wall_count > 0) {
-      const auto ws = wall_state();
-      std::size_t contacts = 0;
+    for (std::int64_t k = 0; k < steps; ++k) {
+      auto v = view();
+      const real* __restrict ref = nullptr;
+      if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
+      real max_d2 = 0, sum_d2 = 0;
+      std::size_t wall_contacts = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        const real zi = v.x[3 * i + 2], ri = v.r[i];
-        bool touching = false;
-        for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
-        if constexpr (has_friction) touching |= wall_touch_[i] != 0;
-        if (touching || !(zi == zi)) [[unlikely]]
-          contacts += wall_forces(i, ws);
-        integrator::end_step(v, i, h);
+        if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
+        integrator::begin_step(v, i, h, dt);
+        if constexpr (search_type::tracks_displacement) {
+          const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
+                     dz = v.x[3 * i + 2] - ref[3 * i + 2];
+          const real d2 = dx * dx + dy * dy + dz * dz;
+          max_d2 = d2 > max_d2 ? d2 : max_d2;
+          sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
+        }
+        const real mi = v.m[i];
+        v.f[3 * i] = mi * g[0];
+        v.f[3 * i + 1] = mi * g[1];
+        v.f[3 * i + 2] = mi * g[2];
+        if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
       }
-      wall_contacts_ = contacts;
-    } else {
-      for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
+      ++n_;
+      if (search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2)) rebuild();
+      else if (n_ % s_.check_interval == 0) check_finite();
+      pair_forces();
+      if constexpr (wall_count > 0) {
+        // Walls after the pairs (LAMMPS's order): a cheap pass over z, contacts out of line.
+        const auto ws = wall_state(time());
+        const real* __restrict x = p_.position.data()->data();
+        const real* __restrict r = p_.radius.data();
+        for (std::size_t i = 0; i < n; ++i) {
+          const real zi = x[3 * i + 2], ri = r[i];
+          bool touching = false;
+          for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
+          if constexpr (has_friction) touching |= wall_touch_[i] != 0;
+          if (touching || !(zi == zi)) [[unlikely]]
+            wall_contacts += wall_forces(i, ws, n_);
+        }
+        wall_contacts_ = wall_contacts;
+      }
     }
-  }
-
-  void run(std::int64_t steps) {
-    for (std::int64_t k = 0; k < steps; ++k) step();
+    auto v = view();
+    for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
   }
 
   // --- state ------------------------------------------------------------------------------
@@ -287,7 +294,10 @@ private:
   }
 
   [[noreturn]] void overlap_fault(index_t i, real delta, real radius, const char* with) const {
-    throw simulation_error(fault::overlap, n_, i,
+    overlap_fault(i, delta, radius, with, n_);
+  }
+  [[noreturn]] void overlap_fault(index_t i, real delta, real radius, const char* with, std::int64_t step) const {
+    throw simulation_error(fault::overlap, step, i,
                            "overlap " + std::to_string(delta) + " m with " + with + " exceeds " +
                                std::to_string(s_.overlap_limit) + " x radius " +
                                std::to_string(radius) + " m (time step too large for the impact speed?)");
@@ -301,9 +311,9 @@ private:
       for (auto& t : p_.rotation.torque) t.setZero();
     pair_forces();
     if constexpr (wall_count > 0) {
-      const auto ws = wall_state();
+      const auto ws = wall_state(time());
       std::size_t contacts = 0;
-      for (std::size_t i = 0; i < n; ++i) contacts += wall_forces(i, ws);
+      for (std::size_t i = 0; i < n; ++i) contacts += wall_forces(i, ws, n_);
       wall_contacts_ = contacts;
     }
   }
@@ -375,15 +385,16 @@ private:
     int side;
   };
   /// Wall heights and velocities at the current time (one sin/cos per step).
-  std::array<wall_now, wall_count> wall_state() const {
+  std::array<wall_now, wall_count> wall_state(real t) const {
     std::array<wall_now, wall_count> ws{};
-    const real t = time();
-    for (std::size_t w = 0; w < wall_count; ++w) ws[w] = {walls_.height(w, t), walls_.velocity(w, t), walls_.side(w)};
+    if constexpr (wall_count > 0)
+      for (std::size_t w = 0; w < wall_count; ++w) ws[w] = {walls_.height(w, t), walls_.velocity(w, t), walls_.side(w)};
     return ws;
   }
 
   /// Forces of every wall on sphere i; returns the number of wall contacts.
-  [[gnu::noinline]] std::size_t wall_forces(std::size_t i, const std::array<wall_now, wall_count>& ws) {
+  [[gnu::noinline]] std::size_t wall_forces(std::size_t i, const std::array<wall_now, wall_count>& ws,
+                                            std::int64_t step) {
     std::size_t contacts = 0;
     [[maybe_unused]] history_type none{};
     const real zi = p_.position[i].z(), ri = p_.radius[i];
@@ -403,10 +414,10 @@ private:
       }
       if constexpr (has_friction) wall_touch_[i] |= static_cast<std::uint8_t>(1u << w);
       if (dist < 0)
-        throw simulation_error(fault::escaped, n_, static_cast<std::int64_t>(i),
+        throw simulation_error(fault::escaped, step, static_cast<std::int64_t>(i),
                                "centre at z = " + std::to_string(zi) + " m is beyond wall " + std::to_string(w) +
                                    " at z = " + std::to_string(ws[w].z) + " m");
-      if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall");
+      if (delta > s_.overlap_limit * ri) overlap_fault(static_cast<index_t>(i), delta, ri, "a wall", step);
       const contact_result c = wall_contact<law>(p_, static_cast<index_t>(i), delta, ws[w].side, ws[w].v,
                                                  wall_params_[p_.species[i]], h, s_.dt, s_.wall_lever_full_radius);
       ++contacts;
