@@ -180,6 +180,7 @@ sim_t make_simulation(const run_config& c, particle_store<true> p, bool for_rest
   rs.dt = c.dt;
   rs.gravity = vec3(0, 0, -c.g);
   rs.wall_lever_full_radius = conv == convention::lammps_2021;
+  rs.threads = c.threads;
   auto pairs = material_pair_table<law>(species, conv);
   auto walls = material_wall_table<law>(species, m, conv);
   if (for_restore)
@@ -253,7 +254,7 @@ json summary_json(const run_config& c, const sim_t& sim, const run_state& st, st
   j["wall_seconds"] = st.wall_seconds;
   const double n = static_cast<double>(sim.particles().size());
   j["ns_per_particle_step"] = steps_this_run > 0 ? wall_s * 1e9 / (n * static_cast<double>(steps_this_run)) : 0.0;
-  j["threads"] = 1; // the force loop is serial in this version
+  j["threads"] = c.threads;
   j["frames"] = st.frames;
   auto T = [&](std::size_t s) {
     const auto t = st.temperature.mean(s);
@@ -314,7 +315,7 @@ int main(int argc, char** argv) {
   app.add_option("--skin", c.skin, "neighbour-list skin [m]")->capture_default_str();
   app.add_option("--seed", c.seed, "random seed")->capture_default_str();
   app.add_option("--convention", c.convention, "physical | lammps-2021 | as-printed")->capture_default_str();
-  app.add_option("--threads", c.threads, "threads (the force loop is serial in this version)")->capture_default_str();
+  app.add_option("--threads", c.threads, "OpenMP threads (results are bit-identical for any count)")->capture_default_str();
   app.add_option("--init", c.init, "random | separated")->capture_default_str();
   app.add_option("--init-from", c.init_from, "start from a LAMMPS data file (atom_style sphere)");
   app.add_option("--out", c.out, "output directory")->capture_default_str();

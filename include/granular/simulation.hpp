@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <granular/contact/interaction.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/errors.hpp>
+#include <granular/core/parallel.hpp>
 #include <granular/core/particles.hpp>
 #include <granular/neighbor/pair_list.hpp>
 #include <granular/scene.hpp>
@@ -33,6 +35,7 @@ struct run_settings {
   real t0 = 0;                       ///< time of step 0; t = t0 + n dt (never accumulated)
   real overlap_limit = 0.5;          ///< sentinel: stop when delta > this * smaller radius
   std::int64_t check_interval = 1000; ///< steps between full finite-value checks
+  int threads = 1;                    ///< OpenMP threads for run() (results do not depend on it)
   bool wall_lever_full_radius = false; ///< wall torque lever R (LAMMPS) instead of R - delta/2
 };
 
@@ -50,6 +53,12 @@ public:
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
   static_assert(wall_count <= 8, "granular::simulation: at most 8 walls (one contact bit each)");
+  /// Neighbour searches that expose prepare()/search_row() are rebuilt in parallel.
+  static constexpr bool parallel_search = requires(search_type& s, const particle_store<law::has_friction>& p,
+                                                   const boundary_type& b, std::vector<index_t>& row) {
+    s.prepare(p, b);
+    s.search_row(p, b, std::size_t{0}, row);
+  };
 
   simulation(particles_type particles, pair_table<params_type> pair_params,
              std::vector<params_type> wall_params, walls_type walls, boundary_type boundary,
@@ -79,63 +88,122 @@ public:
   void step() { run(1); }
 
   /// Advance `steps` steps of velocity Verlet (LAMMPS fix nve/sphere: half kick, drift,
-  /// forces, half kick). Each step is one pass over the spheres plus the pair loop: the
-  /// closing half kick of step n is fused with the opening half kick of step n+1, computed
-  /// as (v + h a) + h a so that the result is bit-identical to separate kicks, however the
-  /// run is split into calls. The pass also does the drift, the displacement check for the
-  /// neighbour list, the force reset and the wall forces (the walls need only the sphere's
-  /// own new position and half-step velocity). The paper's scene is dilute (about 1% of
-  /// spheres touch something at a time), so per-sphere work, not contact forces, sets the
-  /// cost; contacts are handled out of line.
+  /// forces, half kick). Per step: one pass over the spheres (the closing half kick of the
+  /// previous step, computed as (v + h a) + h a so that the result is bit-identical to
+  /// separate kicks however the run is split into calls, the opening half kick, the drift, the
+  /// displacement check of the neighbour list, the force reset), the pair loop, and a light
+  /// pass for the walls. The paper's scene is dilute (about 1% of spheres touch something at
+  /// a time), so per-sphere work and distance checks, not contact forces, set the cost; contact
+  /// work is out of line.
+  ///
+  /// With settings().threads > 1 (OpenMP) every pass is split over the threads. Contacts found
+  /// by a thread are evaluated there into its buffer (a pair's history belongs to its row, so
+  /// to one thread) and then added to the spheres in the order of the neighbour list, the same
+  /// order as the serial loop: results are bit-identical for any thread count.
   void run(std::int64_t steps) {
     if (steps <= 0) return;
+    const int threads = std::max(1, s_.threads);
+    if (contact_buf_.size() < static_cast<std::size_t>(threads)) {
+      contact_buf_.resize(threads);
+      row_buf_.resize(threads);
+      row_first_.resize(threads);
+    }
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
-    for (std::int64_t k = 0; k < steps; ++k) {
-      auto v = view();
-      const real* __restrict ref = nullptr;
-      if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
-      real max_d2 = 0, sum_d2 = 0;
-      std::size_t wall_contacts = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
-        integrator::begin_step(v, i, h, dt);
-        if constexpr (search_type::tracks_displacement) {
-          const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
-                     dz = v.x[3 * i + 2] - ref[3 * i + 2];
-          const real d2 = dx * dx + dy * dy + dz * dz;
-          max_d2 = d2 > max_d2 ? d2 : max_d2;
-          sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
+    real max_d2 = 0, sum_d2 = 0;
+    bool rebuild_now = false;
+    std::size_t wall_contacts = 0;
+    std::exception_ptr error;
+    std::size_t error_rank = static_cast<std::size_t>(-1);
+    (void)threads;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+      const int tid = parallel::thread_id();
+      for (std::int64_t k = 0; k < steps; ++k) {
+#pragma omp single
+        {
+          max_d2 = 0;
+          sum_d2 = 0;
+          wall_contacts = 0;
         }
-        const real mi = v.m[i];
-        v.f[3 * i] = mi * g[0];
-        v.f[3 * i + 1] = mi * g[1];
-        v.f[3 * i + 2] = mi * g[2];
-        if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
+        {
+          auto v = view();
+          const real* __restrict ref = nullptr;
+          if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
+#pragma omp for schedule(static) reduction(max : max_d2) reduction(+ : sum_d2)
+          for (std::size_t i = 0; i < n; ++i) {
+            if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
+            integrator::begin_step(v, i, h, dt);
+            if constexpr (search_type::tracks_displacement) {
+              const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
+                         dz = v.x[3 * i + 2] - ref[3 * i + 2];
+              const real d2 = dx * dx + dy * dy + dz * dz;
+              max_d2 = d2 > max_d2 ? d2 : max_d2;
+              sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
+            }
+            const real mi = v.m[i];
+            v.f[3 * i] = mi * g[0];
+            v.f[3 * i + 1] = mi * g[1];
+            v.f[3 * i + 2] = mi * g[2];
+            if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
+          }
+        }
+#pragma omp single
+        {
+          try {
+            ++n_;
+            rebuild_now = search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2);
+            if (rebuild_now) {
+              if constexpr (parallel_search) rebuild_begin();
+              else rebuild();
+            } else if (n_ % s_.check_interval == 0) {
+              check_finite();
+            }
+          } catch (...) {
+            error = std::current_exception();
+          }
+        }
+        if (error) break;
+        if constexpr (parallel_search)
+          if (rebuild_now) rebuild_rows(tid);
+        pair_phase(tid, error);
+        if (error) break;
+        if constexpr (wall_count > 0) {
+          // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line.
+          const auto ws = wall_state(time());
+          const real* __restrict x = p_.position.data()->data();
+          const real* __restrict r = p_.radius.data();
+#pragma omp for schedule(static) reduction(+ : wall_contacts)
+          for (std::size_t i = 0; i < n; ++i) {
+            const real zi = x[3 * i + 2], ri = r[i];
+            bool touching = false;
+            for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
+            if constexpr (has_friction) touching |= wall_touch_[i] != 0;
+            if (touching || !(zi == zi)) [[unlikely]] {
+              try {
+                wall_contacts += wall_forces(i, ws, n_);
+              } catch (...) {
+#pragma omp critical(granular_error)
+                if (i < error_rank) { // the lowest sphere index, as a serial loop would report
+                  error_rank = i;
+                  error = std::current_exception();
+                }
+              }
+            }
+          }
+#pragma omp single
+          wall_contacts_ = wall_contacts;
+          if (error) break;
+        }
       }
-      ++n_;
-      if (search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2)) rebuild();
-      else if (n_ % s_.check_interval == 0) check_finite();
-      pair_forces();
-      if constexpr (wall_count > 0) {
-        // Walls after the pairs (LAMMPS's order): a cheap pass over z, contacts out of line.
-        const auto ws = wall_state(time());
-        const real* __restrict x = p_.position.data()->data();
-        const real* __restrict r = p_.radius.data();
-        for (std::size_t i = 0; i < n; ++i) {
-          const real zi = x[3 * i + 2], ri = r[i];
-          bool touching = false;
-          for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
-          if constexpr (has_friction) touching |= wall_touch_[i] != 0;
-          if (touching || !(zi == zi)) [[unlikely]]
-            wall_contacts += wall_forces(i, ws, n_);
-        }
-        wall_contacts_ = wall_contacts;
+      if (!error) {
+        auto v = view();
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
       }
     }
-    auto v = view();
-    for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
+    if (error) std::rethrow_exception(error);
   }
 
   // --- state ------------------------------------------------------------------------------
@@ -357,21 +425,125 @@ private:
 
   /// One touching pair: the law, the force and torque on both spheres, the overlap sentinel.
   [[gnu::noinline]] void sphere_pair(index_t i, index_t j, index_t k, const vec3& d, real r2) {
+    const contact_record c = evaluate_pair(i, j, k, d, r2);
+    apply(c);
+  }
+
+  /// A touching pair evaluated but not yet applied (the parallel loop's unit of work).
+  struct contact_record {
+    index_t i, j;
+    contact_result c;
+  };
+
+  [[gnu::noinline]] contact_record evaluate_pair(index_t i, index_t j, index_t k, const vec3& d, real r2) {
     [[maybe_unused]] history_type none{};
     history_type& h = [&]() -> history_type& {
       if constexpr (has_friction) return pair_hist_[k]; else return none;
     }();
     if constexpr (has_friction) pair_touch_[k] = 1;
-    const contact_result c =
-        sphere_contact<law>(p_, i, j, d, r2, pair_params_(p_.species[i], p_.species[j]), h, s_.dt);
+    return {i, j, sphere_contact<law>(p_, i, j, d, r2, pair_params_(p_.species[i], p_.species[j]), h, s_.dt)};
+  }
+
+  void apply(const contact_record& r) {
+    const auto& c = r.c;
     ++contacts_;
-    const real r_min = std::min(p_.radius[i], p_.radius[j]);
-    if (c.delta > worst_.ratio * r_min) worst_ = {c.delta / r_min, c.delta, r_min, i, j};
-    p_.force[i] += c.force_i;
-    p_.force[j] -= c.force_i;
+    const real r_min = std::min(p_.radius[r.i], p_.radius[r.j]);
+    if (c.delta > worst_.ratio * r_min) worst_ = {c.delta / r_min, c.delta, r_min, r.i, r.j};
+    p_.force[r.i] += c.force_i;
+    p_.force[r.j] -= c.force_i;
     if constexpr (has_friction) {
-      p_.rotation.torque[i] += c.torque_i;
-      p_.rotation.torque[j] += c.torque_j;
+      p_.rotation.torque[r.i] += c.torque_i;
+      p_.rotation.torque[r.j] += c.torque_j;
+    }
+  }
+
+  /// The pair loop of run(), called by every thread of the team: distance checks over this
+  /// thread's rows, contacts evaluated into its buffer, then applied in list order.
+  void pair_phase(int tid, std::exception_ptr& error) {
+    const std::size_t n = p_.size();
+    const real* __restrict x = p_.position.data()->data();
+    const real* __restrict r = p_.radius.data();
+    const index_t* __restrict partner = list_.partner.data();
+    const index_t* __restrict offset = list_.offset.data();
+    auto& buf = contact_buf_[tid];
+    buf.clear();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
+      const index_t end = offset[i + 1];
+      for (index_t k = offset[i]; k < end; ++k) {
+        const index_t j = partner[k];
+        vec3 d(xi - x[3 * j], yi - x[3 * j + 1], zi - x[3 * j + 2]);
+        boundary_.minimum_image(d);
+        const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const real rs = ri + r[j];
+        if (r2 < rs * rs) [[unlikely]] {
+          buf.push_back(evaluate_pair(static_cast<index_t>(i), j, k, d, r2));
+        } else if constexpr (has_friction) {
+          if (pair_touch_[k]) [[unlikely]] { // the contact opened: forget its history
+            pair_hist_[k].setZero();
+            pair_touch_[k] = 0;
+          }
+        }
+      }
+    }
+#pragma omp single
+    {
+      contacts_ = 0;
+      worst_ = {};
+      for (const auto& b : contact_buf_) // threads hold consecutive rows: list order
+        for (const auto& c : b) apply(c);
+      pair_contacts_ = contacts_;
+      if (worst_.ratio > s_.overlap_limit) {
+        try {
+          overlap_fault(worst_.i, worst_.delta, worst_.radius, ("sphere " + std::to_string(worst_.j)).c_str());
+        } catch (...) {
+          error = std::current_exception();
+        }
+      }
+    }
+  }
+
+  /// Serial part of a rebuild inside run(): checks, wrap, grids.
+  void rebuild_begin() {
+    check_finite();
+    for (auto& x : p_.position) boundary_.wrap(x);
+    std::swap(list_, old_list_);
+    search_.prepare(p_, boundary_);
+    ++builds_;
+    row_count_.assign(p_.size(), 0);
+  }
+
+  /// Parallel part of a rebuild, called by every thread: search rows, assemble, carry histories.
+  void rebuild_rows(int tid) {
+    const std::size_t n = p_.size();
+    auto& rows = row_buf_[tid];
+    rows.clear();
+    row_first_[tid] = n;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (row_first_[tid] == n) row_first_[tid] = i;
+      const std::size_t before = rows.size();
+      search_.search_row(p_, boundary_, i, rows);
+      row_count_[i] = static_cast<index_t>(rows.size() - before);
+    }
+#pragma omp single
+    {
+      list_.clear(n);
+      for (std::size_t i = 0; i < n; ++i) list_.offset.push_back(list_.offset.back() + row_count_[i]);
+      list_.partner.resize(list_.offset.back());
+    }
+    if (!rows.empty())
+      std::copy(rows.begin(), rows.end(), list_.partner.begin() + list_.offset[row_first_[tid]]);
+#pragma omp barrier
+#pragma omp single
+    {
+      if constexpr (has_friction) {
+        std::swap(pair_hist_, old_hist_);
+        carry_pair_values(old_list_, old_hist_, list_, pair_hist_, history_type(vec3::Zero()));
+        for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
+        derive_touch_flags();
+      }
     }
   }
 
@@ -443,6 +615,11 @@ private:
   std::array<std::vector<history_type>, wall_count> wall_hist_;
   std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0, contacts_ = 0;
   worst_overlap worst_;
+  // Per-thread buffers of run(): contacts found, neighbour rows searched, first row searched.
+  std::vector<std::vector<contact_record>> contact_buf_;
+  std::vector<std::vector<index_t>> row_buf_;
+  std::vector<std::size_t> row_first_;
+  std::vector<index_t> row_count_;
 };
 
 } // namespace granular

@@ -27,8 +27,19 @@ struct verlet_list {
 
   template <class Particles, class Bnd>
   void build(const Particles& p, const Bnd& bnd, pair_list& out) {
+    prepare(p, bnd);
+    out.clear(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      search_row(p, bnd, i, out.partner);
+      out.offset.push_back(static_cast<index_t>(out.partner.size()));
+    }
+  }
+
+  /// The serial part of a build: reference positions, size classes, grids. A parallel
+  /// caller then runs search_row() for every sphere (rows are independent) and assembles.
+  template <class Particles, class Bnd>
+  void prepare(const Particles& p, const Bnd& bnd) {
     const std::size_t n = p.size();
-    out.clear(n);
     reference_.assign(p.position.begin(), p.position.end());
     ++builds_;
     if (n == 0) return;
@@ -56,44 +67,46 @@ struct verlet_list {
       grids_[s].layout(lo, hi, 2 * r_max_[s] + skin, Bnd::periodic_mask);
       grids_[s].fill(p.position, members_[s]);
     }
+  }
 
-    for (std::size_t i = 0; i < n; ++i) {
-      const vec3& xi = p.position[i];
-      const real ri = p.radius[i];
-      for (std::size_t s = 0; s < ns; ++s) {
-        if (members_[s].empty()) continue;
-        const cell_grid& g = grids_[s];
-        const real reach = ri + r_max_[s] + skin;
-        std::array<int, 3> c0, c1;
-        for (int a = 0; a < 3; ++a) {
-          const int c = static_cast<int>(std::floor((xi[a] - g.origin[a]) / g.size[a]));
-          const int w = static_cast<int>(std::ceil(reach / g.size[a]));
-          if (Bnd::is_periodic(a)) {
-            if (2 * w + 1 >= g.cells[a]) { c0[a] = 0; c1[a] = g.cells[a] - 1; } // whole axis once
-            else { c0[a] = c - w; c1[a] = c + w; }
-          } else {
-            c0[a] = std::max(0, c - w);
-            c1[a] = std::min(g.cells[a] - 1, c + w);
-          }
+  /// Append the partners j > i of sphere i (sorted) to `row`.
+  template <class Particles, class Bnd>
+  void search_row(const Particles& p, const Bnd& bnd, std::size_t i, std::vector<index_t>& row) const {
+    const std::size_t first = row.size();
+    const vec3& xi = p.position[i];
+    const real ri = p.radius[i];
+    for (std::size_t s = 0; s < grids_.size(); ++s) {
+      if (members_[s].empty()) continue;
+      const cell_grid& g = grids_[s];
+      const real reach = ri + r_max_[s] + skin;
+      std::array<int, 3> c0, c1;
+      for (int a = 0; a < 3; ++a) {
+        const int c = static_cast<int>(std::floor((xi[a] - g.origin[a]) / g.size[a]));
+        const int w = static_cast<int>(std::ceil(reach / g.size[a]));
+        if (Bnd::is_periodic(a)) {
+          if (2 * w + 1 >= g.cells[a]) { c0[a] = 0; c1[a] = g.cells[a] - 1; } // whole axis once
+          else { c0[a] = c - w; c1[a] = c + w; }
+        } else {
+          c0[a] = std::max(0, c - w);
+          c1[a] = std::min(g.cells[a] - 1, c + w);
         }
-        for (int cz = c0[2]; cz <= c1[2]; ++cz)
-          for (int cy = c0[1]; cy <= c1[1]; ++cy)
-            for (int cx = c0[0]; cx <= c1[0]; ++cx) {
-              const int cell = g.linear(wrap_cell(cx, g.cells[0]), wrap_cell(cy, g.cells[1]),
-                                        wrap_cell(cz, g.cells[2]));
-              for (index_t k = g.start[cell]; k < g.start[cell + 1]; ++k) {
-                const index_t j = g.items[k];
-                if (j <= i) continue;
-                vec3 d = xi - p.position[j];
-                bnd.minimum_image(d);
-                const real cut = ri + p.radius[j] + skin;
-                if (d.squaredNorm() < cut * cut) out.partner.push_back(j);
-              }
-            }
       }
-      std::sort(out.partner.begin() + out.offset.back(), out.partner.end());
-      out.offset.push_back(static_cast<index_t>(out.partner.size()));
+      for (int cz = c0[2]; cz <= c1[2]; ++cz)
+        for (int cy = c0[1]; cy <= c1[1]; ++cy)
+          for (int cx = c0[0]; cx <= c1[0]; ++cx) {
+            const int cell = g.linear(wrap_cell(cx, g.cells[0]), wrap_cell(cy, g.cells[1]),
+                                      wrap_cell(cz, g.cells[2]));
+            for (index_t k = g.start[cell]; k < g.start[cell + 1]; ++k) {
+              const index_t j = g.items[k];
+              if (j <= i) continue;
+              vec3 d = xi - p.position[j];
+              bnd.minimum_image(d);
+              const real cut = ri + p.radius[j] + skin;
+              if (d.squaredNorm() < cut * cut) row.push_back(j);
+            }
+          }
     }
+    std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
   }
 
   /// The simulation measures displacements from these reference positions in its own pass.

@@ -1,0 +1,66 @@
+// OpenMP: the trajectory is bit-identical for any thread count (contacts are evaluated per
+// thread and applied in neighbour-list order), and a fault names the same sphere.
+#include <catch2/catch.hpp>
+
+#include <granular/granular.hpp>
+#include <granular/setup/slab_packing.hpp>
+
+using namespace granular;
+
+namespace {
+using sc = scene<hertz_mindlin, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>;
+simulation<sc> make(int threads, const particle_store<true>& p) {
+  const std::vector<material> m{material{}, material{}};
+  periodic_xy box;
+  box.length = vec3(0.02, 0.02, 0);
+  run_settings rs;
+  rs.threads = threads;
+  return simulation<sc>(p, material_pair_table<hertz_mindlin>(m, convention::lammps_2021),
+                        material_wall_table<hertz_mindlin>(m, m[0], convention::lammps_2021),
+                        make_slab(3.5e-3, sinusoidal_motion::paper(0.31e-3, 890)), box, verlet_list(2e-4), rs);
+}
+} // namespace
+
+TEST_CASE("bit-identical trajectories for 1, 2 and 3 threads", "[integrate][threads]") {
+  particle_store<true> p;
+  pack_slab(p, {{12, 3e-3, 0}, {450, 1e-3, 0}}, 0.02, 3.5e-3, 1000, initial_layout::random, 4);
+  auto a = make(1, p);
+  a.run(8000);
+  REQUIRE(a.neighbor_builds() > 3);
+  REQUIRE(a.pair_contacts() + a.wall_contacts() > 0);
+  for (int t : {2, 3}) {
+    auto b = make(t, p);
+    for (int k = 0; k < 4; ++k) b.run(2000); // split runs give the same result too
+    INFO("threads = " << t);
+    CHECK(a.particles().position == b.particles().position);
+    CHECK(a.particles().velocity == b.particles().velocity);
+    CHECK(a.particles().rotation.omega == b.particles().rotation.omega);
+    CHECK(a.pair_histories() == b.pair_histories());
+    CHECK(a.pairs().partner == b.pairs().partner);
+    CHECK(a.neighbor_builds() == b.neighbor_builds());
+  }
+}
+
+TEST_CASE("a fault found by several threads names the same sphere as the serial loop", "[integrate][threads][sentinel]") {
+  // A grid of small spheres; three of them driven into the floor fail at the same step.
+  particle_store<true> p;
+  for (int k = 0; k < 64; ++k)
+    p.add(vec3(1e-3 + 2.5e-3 * (k % 8), 1e-3 + 2.5e-3 * (k / 8), 1.5e-3), vec3::Zero(), 0.5e-3, 1000, 1);
+  for (std::size_t i : {50u, 40u, 61u}) {
+    p.position[i].z() = 0.6e-3;
+    p.velocity[i] = vec3(0, 0, -400);
+  }
+  std::int64_t particle[2] = {-1, -1}, step[2] = {-1, -1};
+  for (int t : {1, 2}) {
+    auto s = make(t, p);
+    try {
+      s.run(200);
+    } catch (const simulation_error& e) {
+      particle[t - 1] = e.particle;
+      step[t - 1] = e.step;
+    }
+  }
+  CHECK(particle[0] == 40); // the lowest index among simultaneous faults
+  CHECK(particle[1] == particle[0]);
+  CHECK(step[1] == step[0]);
+}
