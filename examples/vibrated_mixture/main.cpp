@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <granular/calibration/choose_time_step.hpp>
 #include <granular/granular.hpp>
 #include <granular/io/checkpoint.hpp>
 #include <granular/io/lammps_data.hpp>
@@ -306,7 +307,10 @@ int main(int argc, char** argv) {
   app.add_option("--omega", c.omega, "wall angular frequency Omega [rad/s]")->capture_default_str();
   app.add_option("--wall-motion", c.wall_motion, "sin: A sin(Omega t); lammps-wiggle: A(1 - cos Omega t)")->capture_default_str();
   app.add_option("--g", c.g, "gravity [m/s^2]")->capture_default_str();
-  app.add_option("--dt", c.dt, "time step [s]")->capture_default_str();
+  std::string dt_text = "3e-7";
+  app.add_option("--dt", dt_text, "time step [s], or 'auto': the largest dt whose shortest collisions are within --dt-tolerance")
+      ->capture_default_str();
+  app.add_option("--dt-tolerance", c.dt_tolerance, "relative error allowed by --dt auto")->capture_default_str();
   app.add_option("--t-end", c.t_end, "simulated time [s]")->capture_default_str();
   app.add_option("--t-sample", c.t_sample, "start of the sampling window [s]")->capture_default_str();
   app.add_option("--sample-every", c.sample_every, "steps between samples in the window")->capture_default_str();
@@ -331,6 +335,18 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  if (dt_text == "auto") {
+    c.dt_auto = true;
+  } else {
+    try {
+      std::size_t used = 0;
+      c.dt = std::stod(dt_text, &used);
+      if (used != dt_text.size()) throw std::invalid_argument(dt_text);
+    } catch (const std::exception&) {
+      std::cerr << "vibrated_mixture: refused: --dt '" << dt_text << "' is neither a number nor 'auto'\n";
+      return 2;
+    }
+  }
   const bool resuming = !resume_dir.empty();
   std::vector<std::string> warnings;
   counts n;
@@ -344,6 +360,17 @@ int main(int argc, char** argv) {
       if (!f) refuse("--resume " + resume_dir + ": no config.json (not a vibrated_mixture run directory)");
       c = nlohmann::json::parse(f).get<run_config>();
       c.out = resume_dir;
+    }
+    if (c.dt_auto && !resuming) {
+      if (!(c.dt_tolerance > 0 && c.dt_tolerance < 0.5))
+        refuse("--dt-tolerance = " + num(c.dt_tolerance) + " outside (0, 0.5)");
+      const double ds = c.d_small * (1 - c.size_spread);
+      const auto choice = choose_time_step(material{c.E, c.nu, c.e, c.mu, c.rho},
+                                           parse_convention(c.convention).value_or(convention::lammps_2021), ds,
+                                           std::max(2 * c.amplitude * c.omega, 0.5), c.dt_tolerance);
+      c.dt = choice.dt;
+      c.dt_reason = choice.reason;
+      std::cerr << "vibrated_mixture: --dt auto: " << choice.reason << '\n';
     }
     n = validate(c, warnings, unsafe_dt);
     out.dir = c.out;

@@ -97,5 +97,10 @@ printf 'phi-small = 0.9\nseed = 3\nt-end = 0.003\nt-sample = 0.001\nsample-every
 "$V" --config "$T/run.ini" --out "$T/cfg" 2>/dev/null
 check "$PY -c \"import json; s=json.load(open('$T/cfg/summary.json')); assert s['parameters']['phi_small']==0.9 and s['parameters']['seed']==3 and s['particles']['small']==716\"" "config file ignored"
 
+# 10. --dt auto chooses and records a step; a malformed --dt is refused.
+"$V" --out "$T/auto" --dt auto --t-end 0.003 --t-sample 0.001 --sample-every 1000 2>"$T/auto.err"
+check "grep -q -- '--dt auto: dt = ' '$T/auto.err' && $PY -c \"import json; p=json.load(open('$T/auto/summary.json'))['parameters']; assert p['dt_auto'] and 1e-7 < p['dt'] < 1e-6 and 'steps' in p['dt_reason']\"" "--dt auto"
+refuse bad_dt "dt .1e-7x. is neither a number nor .auto." --dt 1e-7x
+
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
