@@ -182,6 +182,7 @@ sim_t make_simulation(const run_config& c, particle_store<true> p, bool for_rest
   rs.gravity = vec3(0, 0, -c.g);
   rs.wall_lever_full_radius = conv == convention::lammps_2021;
   rs.threads = c.threads;
+  rs.profile = true; // a few clock reads per step: under 0.5% of a step
   auto pairs = material_pair_table<law>(species, conv);
   auto walls = material_wall_table<law>(species, m, conv);
   if (for_restore)
@@ -265,6 +266,11 @@ json summary_json(const run_config& c, const sim_t& sim, const run_state& st, st
   j["contacts_per_particle"] = st.frames ? st.contact_sum / static_cast<double>(st.frames) : 0.0;
   j["wall_contacts_per_particle"] = st.frames ? st.wall_contact_sum / static_cast<double>(st.frames) : 0.0;
   j["neighbor_builds"] = sim.neighbor_builds();
+  const auto& pr = sim.profile();
+  const double per = steps_this_run > 0 ? 1e9 / (n * static_cast<double>(steps_this_run)) : 0.0;
+  j["profile_ns_per_particle_step"] = {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per},
+                                       {"pairs", pr.pairs * per}, {"walls", pr.walls * per},
+                                       {"total_in_run", pr.total() * per}};
   j["files"] = {{"series", "series.csv"}, {"dump", "dump.lammpstrj"}, {"initial_data", "initial.data"},
                 {"snapshot_start", "snapshot_start.png"}, {"snapshot_end", "snapshot_end.png"},
                 {"checkpoint", "checkpoint.bin"}};

@@ -5,6 +5,7 @@
 // loop; no observer -> nothing called.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +24,15 @@
 
 namespace granular {
 
+/// Wall-clock seconds spent in each phase of run() (with run_settings::profile).
+struct phase_profile {
+  double integrate = 0; ///< kicks, drift, displacement check, force reset
+  double neighbor = 0;  ///< list rebuilds (wrap, grids, rows, history carry)
+  double pairs = 0;     ///< distance checks and contact forces
+  double walls = 0;     ///< wall checks and forces
+  double total() const { return integrate + neighbor + pairs + walls; }
+};
+
 /// Constructor tag: build the simulation without the initial force evaluation, because its
 /// state is about to be replaced by load() from a checkpoint.
 struct restore_from_checkpoint_t {};
@@ -36,6 +46,7 @@ struct run_settings {
   real overlap_limit = 0.5;          ///< sentinel: stop when delta > this * smaller radius
   std::int64_t check_interval = 1000; ///< steps between full finite-value checks
   int threads = 1;                    ///< OpenMP threads for run() (results do not depend on it)
+  bool profile = false;               ///< time each phase of run() (see simulation::profile())
   bool wall_lever_full_radius = false; ///< wall torque lever R (LAMMPS) instead of R - delta/2
 };
 
@@ -116,7 +127,16 @@ public:
     std::size_t wall_contacts = 0;
     std::exception_ptr error;
     std::size_t error_rank = static_cast<std::size_t>(-1);
-    (void)threads;
+    const bool prof = s_.profile;
+    auto clock_now = [] { return std::chrono::steady_clock::now(); };
+    auto t_mark = clock_now();
+    // Adds the time since the last mark to a phase (master thread, after a barrier).
+    auto lap = [&](double& phase) {
+      if (!prof) return;
+      const auto now = clock_now();
+      phase += std::chrono::duration<double>(now - t_mark).count();
+      t_mark = now;
+    };
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       const int tid = parallel::thread_id();
@@ -151,6 +171,7 @@ public:
         }
 #pragma omp single
         {
+          lap(profile_.integrate);
           try {
             ++n_;
             rebuild_now = search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2);
@@ -167,7 +188,11 @@ public:
         if (error) break;
         if constexpr (parallel_search)
           if (rebuild_now) rebuild_rows(tid);
+#pragma omp master
+        lap(profile_.neighbor);
         pair_phase(tid, error);
+#pragma omp master
+        lap(profile_.pairs);
         if (error) break;
         if constexpr (wall_count > 0) {
           // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line.
@@ -193,7 +218,10 @@ public:
             }
           }
 #pragma omp single
-          wall_contacts_ = wall_contacts;
+          {
+            wall_contacts_ = wall_contacts;
+            lap(profile_.walls);
+          }
           if (error) break;
         }
       }
@@ -201,6 +229,8 @@ public:
         auto v = view();
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
+#pragma omp master
+        lap(profile_.integrate);
       }
     }
     if (error) std::rethrow_exception(error);
@@ -228,6 +258,8 @@ public:
   std::size_t pair_contacts() const { return pair_contacts_; }
   std::size_t wall_contacts() const { return wall_contacts_; }
   std::size_t neighbor_builds() const { return builds_; }
+  /// Time per phase accumulated by run() when run_settings::profile is set.
+  const phase_profile& profile() const { return profile_; }
 
   /// Write the full dynamic state (particles with forces, step counter, neighbour list and
   /// its reference positions, tangential histories) into an archive: a simulation restored
@@ -615,6 +647,7 @@ private:
   std::array<std::vector<history_type>, wall_count> wall_hist_;
   std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0, contacts_ = 0;
   worst_overlap worst_;
+  phase_profile profile_;
   // Per-thread buffers of run(): contacts found, neighbour rows searched, first row searched.
   std::vector<std::vector<contact_record>> contact_buf_;
   std::vector<std::vector<index_t>> row_buf_;
