@@ -203,7 +203,7 @@ public:
           for (std::size_t i = 0; i < n; ++i) {
             const real zi = x[3 * i + 2], ri = r[i];
             bool touching = false;
-            for (std::size_t w = 0; w < wall_count; ++w) touching |= ri - ws[w].side * (zi - ws[w].z) > 0;
+            for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
             if constexpr (has_friction) touching |= wall_touch_[i] != 0;
             if (touching || !(zi == zi)) [[unlikely]] {
               try {
@@ -587,12 +587,13 @@ private:
   struct wall_now {
     real z, v;
     int side;
+    real s; ///< side as a real (no int-to-real conversion in the per-sphere check)
   };
   /// Wall heights and velocities at the current time (one sin/cos per step).
   std::array<wall_now, wall_count> wall_state(real t) const {
     std::array<wall_now, wall_count> ws{};
     if constexpr (wall_count > 0)
-      for (std::size_t w = 0; w < wall_count; ++w) ws[w] = {walls_.height(w, t), walls_.velocity(w, t), walls_.side(w)};
+      for (std::size_t w = 0; w < wall_count; ++w) ws[w] = {walls_.height(w, t), walls_.velocity(w, t), walls_.side(w), real(walls_.side(w))};
     return ws;
   }
 

@@ -22,9 +22,9 @@ struct periodic {
     if constexpr (is_periodic(2)) image_axis(d[2], length[2]);
   }
   static void image_axis(real& d, real L) {
-    const real h = 0.5 * L;
-    while (d > h) d -= L; // at most once between list rebuilds
-    while (d < -h) d += L;
+    // Between list rebuilds a separation is at most one box length off: one test, rarely
+    // taken; the loop keeps it exact for any drift (all_pairs never rewraps).
+    while (std::abs(d) > 0.5 * L) d -= std::copysign(L, d);
   }
   void wrap(vec3& x) const {
     for (int a = 0; a < 3; ++a) {
