@@ -6,6 +6,9 @@ project(granular VERSION 0.1.0 DESCRIPTION "Header-only C++20 discrete element m
 option(GRANULAR_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRANULAR_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(GRANULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+# Off by default: binaries stay portable. On, our own examples/tests/benchmarks use the build
+# machine's instruction set (FMA, AVX2...): faster, and bit-identical only within that build.
+option(GRANULAR_NATIVE "Compile granular's own programs with -march=native" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -61,6 +64,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/granularConfig.cmake ${CMAKE_CURRENT_B
 # Warnings for our own code only (not propagated to users).
 add_library(granular_warnings INTERFACE)
 target_compile_options(granular_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(GRANULAR_NATIVE)
+  add_compile_options(-march=native) # directory scope: never propagated to users of the target
+endif()
 
 if(GRANULAR_BUILD_EXAMPLES)
   add_subdirectory(examples)
