@@ -31,7 +31,7 @@ import json, sys, statistics as st
 w, t, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 runs = [json.load(open(f"{w}/t{t}_r{r}.json")) for r in range(1, n + 1)]
 med = lambda f: st.median(f(j) for j in runs)
-p = lambda k: med(lambda j: j['profile_ns_per_particle_step'][k])
+p = lambda k: med(lambda j: j['performance']['profile_ns_per_particle_step'][k])
 print(f"| {t} | {med(lambda j: j['ns_per_particle_step']):.2f} | {p('integrate'):.2f} | {p('neighbor'):.2f} | {p('pairs'):.2f} | {p('walls'):.2f} | |")
 PYEOF
 done

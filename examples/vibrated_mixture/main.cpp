@@ -267,15 +267,17 @@ json summary_json(const run_config& c, const sim_t& sim, const run_state& st, st
   j["contacts_per_particle"] = st.frames ? st.contact_sum / static_cast<double>(st.frames) : 0.0;
   j["wall_contacts_per_particle"] = st.frames ? st.wall_contact_sum / static_cast<double>(st.frames) : 0.0;
   j["neighbor_builds"] = sim.neighbor_builds();
-  j["memory_bytes_per_particle"] = static_cast<double>(sim.memory_bytes()) / n; // arrays, lists, histories, grids
+  // Machine-dependent figures of this invocation (not part of the physics results).
   struct rusage ru {};
   getrusage(RUSAGE_SELF, &ru);
-  j["peak_rss_bytes"] = static_cast<double>(ru.ru_maxrss) * 1024.0;
   const auto& pr = sim.profile();
   const double per = steps_this_run > 0 ? 1e9 / (n * static_cast<double>(steps_this_run)) : 0.0;
-  j["profile_ns_per_particle_step"] = {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per},
-                                       {"pairs", pr.pairs * per}, {"walls", pr.walls * per},
-                                       {"total_in_run", pr.total() * per}};
+  j["performance"] = {
+      {"memory_bytes_per_particle", static_cast<double>(sim.memory_bytes()) / n}, // arrays, lists, histories, grids
+      {"peak_rss_bytes", static_cast<double>(ru.ru_maxrss) * 1024.0},
+      {"profile_ns_per_particle_step",
+       {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per}, {"pairs", pr.pairs * per},
+        {"walls", pr.walls * per}, {"total_in_run", pr.total() * per}}}};
   j["files"] = {{"series", "series.csv"}, {"dump", "dump.lammpstrj"}, {"initial_data", "initial.data"},
                 {"snapshot_start", "snapshot_start.png"}, {"snapshot_end", "snapshot_end.png"},
                 {"checkpoint", "checkpoint.bin"}};

@@ -114,11 +114,7 @@ public:
   void run(std::int64_t steps) {
     if (steps <= 0) return;
     const int threads = std::max(1, s_.threads);
-    if (contact_buf_.size() < static_cast<std::size_t>(threads)) {
-      contact_buf_.resize(threads);
-      row_buf_.resize(threads);
-      row_first_.resize(threads);
-    }
+    ensure_thread_buffers(threads);
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
@@ -409,7 +405,10 @@ private:
     for (std::size_t i = 0; i < n; ++i) p_.force[i] = p_.mass[i] * s_.gravity;
     if constexpr (has_friction)
       for (auto& t : p_.rotation.torque) t.setZero();
-    pair_forces();
+    ensure_thread_buffers(1);
+    std::exception_ptr error;
+    pair_phase(0, error); // outside a parallel region its work-sharing runs on this thread
+    if (error) std::rethrow_exception(error);
     if constexpr (wall_count > 0) {
       const auto ws = wall_state(time());
       std::size_t contacts = 0;
@@ -418,47 +417,12 @@ private:
     }
   }
 
-  /// Pair forces over the half list: each pair once, applied to both spheres. The loop is
-  /// the distance check (about 20 instructions per entry); contacts go out of line.
-  void pair_forces() {
-    const std::size_t n = p_.size();
-    const real* __restrict x = p_.position.data()->data();
-    const real* __restrict r = p_.radius.data();
-    const index_t* __restrict partner = list_.partner.data();
-    const index_t* __restrict offset = list_.offset.data();
-    contacts_ = 0;
-    worst_ = {};
-    for (std::size_t i = 0; i < n; ++i) {
-      const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
-      const index_t end = offset[i + 1];
-      for (index_t k = offset[i]; k < end; ++k) {
-        const index_t j = partner[k];
-        vec3 d(xi - x[3 * j], yi - x[3 * j + 1], zi - x[3 * j + 2]);
-        boundary_.minimum_image(d);
-        const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        const real rs = ri + r[j];
-        if (r2 < rs * rs) [[unlikely]] {
-          sphere_pair(static_cast<index_t>(i), j, k, d, r2);
-        } else if constexpr (has_friction) {
-          // The contact opened (or never was): forget its history. A byte flag avoids
-          // reading 24 bytes of history per pair per step. (A NaN distance lands here as
-          // "apart"; the finite-value sentinel names the sphere.)
-          if (pair_touch_[k]) [[unlikely]] {
-            pair_hist_[k].setZero();
-            pair_touch_[k] = 0;
-          }
-        }
-      }
+  void ensure_thread_buffers(int threads) {
+    if (contact_buf_.size() < static_cast<std::size_t>(threads)) {
+      contact_buf_.resize(threads);
+      row_buf_.resize(threads);
+      row_first_.resize(threads);
     }
-    pair_contacts_ = contacts_;
-    if (worst_.ratio > s_.overlap_limit)
-      overlap_fault(worst_.i, worst_.delta, worst_.radius, ("sphere " + std::to_string(worst_.j)).c_str());
-  }
-
-  /// One touching pair: the law, the force and torque on both spheres, the overlap sentinel.
-  [[gnu::noinline]] void sphere_pair(index_t i, index_t j, index_t k, const vec3& d, real r2) {
-    const contact_record c = evaluate_pair(i, j, k, d, r2);
-    apply(c);
   }
 
   /// A touching pair evaluated but not yet applied (the parallel loop's unit of work).

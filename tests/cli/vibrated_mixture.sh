@@ -54,7 +54,19 @@ check "[ $rc -eq 2 ] && grep -q 'already holds a run' '$T/ow.err'" "existing run
 check "[ ! -e '$T/r/summary.json' ] && [ -s '$T/r/summary.partial.json' ]" "a paused run looks finished"
 "$V" --resume "$T/r" 2>/dev/null
 check "cmp -s '$T/a/dump.lammpstrj' '$T/r/dump.lammpstrj' && cmp -s '$T/a/series.csv' '$T/r/series.csv'" "resumed run differs"
-check "diff <(grep -v -E 'wall_seconds|ns_per|\"out\"' '$T/a/summary.json') <(grep -v -E 'wall_seconds|ns_per|\"out\"' '$T/r/summary.json') >/dev/null" "resumed summary differs"
+same_physics() { # two summary.json files agree except for timings and the output folder
+  $PY - "$1" "$2" <<'PYEOF'
+import json, sys
+def strip(p):
+    s = json.load(open(p))
+    for k in ('wall_seconds', 'ns_per_particle_step', 'performance'):
+        s.pop(k, None)
+    s['parameters'].pop('out', None)
+    return s
+sys.exit(0 if strip(sys.argv[1]) == strip(sys.argv[2]) else 1)
+PYEOF
+}
+check "same_physics '$T/a/summary.json' '$T/r/summary.json'" "resumed summary differs"
 
 # 5. SIGINT writes a checkpoint; resuming completes the identical run.
 "$V" --out "$T/s" --t-end 0.08 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null &
