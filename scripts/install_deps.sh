@@ -6,7 +6,8 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libeigen3-dev libboost-dev libfftw3-dev libcairo2-dev
       catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
-      python3 python3-numpy python3-matplotlib)
+      python3 python3-numpy python3-matplotlib
+      snakemake slurm-wlm munge)
 [[ "${1:-}" == "--with-lammps" ]] && pkgs+=(lammps)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

@@ -52,3 +52,11 @@ foreach(script IN LISTS cli_tests)
   add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
 endforeach()
+
+# The state-point workflow (Snakemake; issue 6): locally, and on a private single-node Slurm.
+file(GLOB workflow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/workflow/*.sh)
+foreach(script IN LISTS workflow_tests)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME workflow_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(workflow_${name} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS workflow)
+endforeach()

@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# The state-point workflow (workflow/Snakefile) run locally with snakemake -c2 on a two-point toy
+# sweep: the series files parse, outputs and figures appear, finished points are not rerun, a
+# changed point is recomputed, and an interrupted sweep (Ctrl-C, and a hard kill of everything)
+# resumes its points from their checkpoints to bytes identical to an uninterrupted run.
+# Usage: local_toy.sh BUILD_DIR SOURCE_DIR
+set -u
+BUILD=$(cd "$1" && pwd)
+SRC=$(cd "$2" && pwd)
+V="$BUILD/examples/vibrated_mixture/vibrated_mixture"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0; passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+if ! command -v snakemake >/dev/null; then
+  echo "FAIL: snakemake is not installed (Debian: apt-get install snakemake)"; echo "0 passed, 1 failed"; exit 1
+fi
+for prog in "$V" "$BUILD/examples/structure_analysis/structure_analysis"; do
+  [ -x "$prog" ] || { echo "FAIL: $prog is not built"; echo "0 passed, 1 failed"; exit 1; }
+done
+
+mkdir -p "$T/series"
+cat > "$T/series/toy2.yaml" <<'EOF'
+description: "two toy points"
+points:
+  - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.001}
+  - {phi_large: 0.55, phi_small: 0.6, d_small: 0.001}
+EOF
+POINTS=(pl0.2_ps0.8 pl0.55_ps0.6)
+# sm WORKDIR TARGET [snakemake options...]: the workflow on the toy series, its runs under
+# WORKDIR/runs; SM_EXTRA: one more --config entry.
+cat > "$T/sm.sh" <<EOF
+#!/usr/bin/env bash
+work="\$1" target="\$2"; shift 2
+mkdir -p "\$work"
+exec snakemake -s "$SRC/workflow/Snakefile" -d "\$work" -c2 "\$target" "\$@" \\
+  --config profile=toy build_dir="$BUILD" series_dir="$T/series" runs_dir="\$work/runs" figures_dir="\$work/figs" \\
+  \${SM_EXTRA:+"\$SM_EXTRA"}
+EOF
+sm() { bash "$T/sm.sh" "$@"; }
+
+# 1. The paper's series files parse: one target per series, the expected number of points, and the
+#    toy profile replaces L even where a row sets it (L100).
+snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
+  > "$T/dry.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
+for s_n in ratio3:17 ratio4:8 bidisperse:8 bidisperse_separated:10 gamma250:8 L100:4; do
+  s=${s_n%%:*} n=${s_n##*:}
+  got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
+  check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
+done
+check "grep -q 'runs/L100/pl0.2_ps1.4 1 --L 0.02 ' '$T/dry.out' && grep -q 'runs/ratio4/pl0.2_ps2 .*--d-small 0.00075 ' '$T/dry.out' && grep -q 'runs/gamma250/.*--omega 2810 ' '$T/dry.out' && grep -q 'runs/bidisperse_separated/.*--init separated .*--size-spread 0.1 ' '$T/dry.out'" \
+  "series parameters not passed on as expected"
+snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n all --config build_dir="$BUILD" runs_dir="$T/dry/runs" > "$T/dry2.out" 2>&1
+check "grep -q 'runs/ratio3/pl0.55_ps0.8/summary.json' '$T/dry2.out'" "default (non-toy) dry run"
+mkdir -p "$T/badseries"
+printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, tend: 3}\n' > "$T/badseries/bad.yaml"
+snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n all --config series_dir="$T/badseries" > "$T/bad.out" 2>&1; rc=$?
+check "[ $rc -ne 0 ] && grep -q 'unknown key(s) tend' '$T/bad.out'" "a misspelt key in a series file is not refused: $(tail -3 "$T/bad.out")"
+
+# 2. The two-point toy sweep runs to its figures.
+sm "$T/a" all_toy2 > "$T/a.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ]" "toy sweep failed (rc $rc): $(tail -20 "$T/a.out")"
+for p in "${POINTS[@]}"; do
+  for f in summary.json dump.lammpstrj checkpoint.bin series.csv analysis/summary.json analysis/rdf.csv analysis/psi6.csv analysis/sk.csv; do
+    check "[ -s '$T/a/runs/toy2/$p/$f' ]" "point $p: missing $f"
+  done
+done
+for f in rdf.png psi6.png sk_maps.png snapshots.png; do
+  check "[ -s '$T/a/figs/toy2/$f' ]" "missing figure $f"
+done
+check "/usr/bin/python3 -c \"
+import json
+s = json.load(open('$T/a/runs/toy2/pl0.55_ps0.6/summary.json'))
+p = s['parameters']
+assert s['finished'] and p['L'] == 0.02 and p['phi_large'] == 0.55 and p['phi_small'] == 0.6 and p['t_end'] == 0.003, p
+a = json.load(open('$T/a/runs/toy2/pl0.55_ps0.6/analysis/summary.json'))
+assert a['particles'] == s['particles']['large'], (a['particles'], s['particles'])
+\"" "summaries do not hold the toy point"
+# The same point run by hand with the options the workflow recorded: the same bytes.
+"$V" --out "$T/hand" $(cat "$T/a/runs/toy2/pl0.2_ps0.8/workflow_args.txt") 2>/dev/null
+check "cmp -s '$T/hand/dump.lammpstrj' '$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj'" "workflow run differs from the same run by hand"
+
+# 3. Finished points are not rerun.
+stamp0=$(stat -c %y "$T/a/runs/toy2/pl0.2_ps0.8/summary.json" 2>/dev/null)
+sm "$T/a" all_toy2 -n > "$T/a2.out" 2>&1
+check "grep -q 'Nothing to be done' '$T/a2.out'" "a finished sweep would run again: $(tail -5 "$T/a2.out")"
+sm "$T/a" all_toy2 > /dev/null 2>&1
+check "[ '$stamp0' = \"\$(stat -c %y '$T/a/runs/toy2/pl0.2_ps0.8/summary.json')\" ]" "a finished point was touched"
+
+# 4. A forced rerun of a finished point with the same options only rewrites its summary (runs are
+#    deterministic); a changed point (another seed) is computed afresh.
+cp "$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj" "$T/dump0"
+sm "$T/a" runs_toy2 -R simulate > "$T/a3.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'resuming from' '$T/a/runs/toy2/pl0.2_ps0.8/workflow_simulate.log' && cmp -s '$T/dump0' '$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj'" \
+  "forced rerun of a finished point (rc $rc)"
+SM_EXTRA="profiles={toy: {overrides: {seed: 2}}}" sm "$T/a" runs_toy2 > "$T/a4.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'other options; starting afresh' '$T/a/runs/toy2/pl0.2_ps0.8/workflow_simulate.log' && grep -qx 2 <(sed -n '/^--seed$/{n;p}' '$T/a/runs/toy2/pl0.2_ps0.8/workflow_args.txt') && ! cmp -s '$T/dump0' '$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj'" \
+  "a changed state point was not recomputed (rc $rc): $(tail -5 "$T/a4.out")"
+
+# 5. Interruptions. Longer toy points (0.05 s, a checkpoint every 2000 steps), interrupted while
+#    both run, then the same command again: each point resumes and ends identical to a run by hand.
+export SM_EXTRA="profiles={toy: {overrides: {t_end: 0.05, t_sample: 0.01, sample_every: 5000}}}"
+# interrupt WORKDIR SIGNAL: start the sweep in its own process group, send SIGNAL to the whole
+# group (what Ctrl-C in a terminal, or the loss of the machine, does) once both points have
+# written a checkpoint, and wait for it to end.
+interrupt() {
+  local work="$1" sig="$2" i
+  setsid bash "$T/sm.sh" "$work" runs_toy2 > "$work.out1" 2>&1 &
+  local pid=$!
+  for i in $(seq 1 300); do
+    [ -s "$work/runs/toy2/pl0.2_ps0.8/checkpoint.bin" ] && [ -s "$work/runs/toy2/pl0.55_ps0.6/checkpoint.bin" ] && break
+    sleep 0.05
+  done
+  sleep 0.3
+  kill -s "$sig" -- "-$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  for i in $(seq 1 100); do pgrep -g "$pid" >/dev/null || break; sleep 0.1; done
+}
+# 5a. Ctrl-C (SIGINT to the process group): the programs write a checkpoint and exit, Snakemake stops.
+mkdir -p "$T/i"
+interrupt "$T/i" INT
+check "[ ! -e '$T/i/runs/toy2/pl0.2_ps0.8/summary.json' ] && [ ! -e '$T/i/runs/toy2/pl0.55_ps0.6/summary.json' ] && [ -s '$T/i/runs/toy2/pl0.2_ps0.8/checkpoint.bin' ]" \
+  "the sweep was not interrupted mid-point (the test needs a point to run longer): $(tail -5 "$T/i.out1")"
+sm "$T/i" runs_toy2 > "$T/i.out2" 2>&1; rc=$?
+check "[ $rc -eq 0 ]" "rerun after Ctrl-C failed (rc $rc): $(tail -10 "$T/i.out2")"
+# 5b. SIGKILL of everything (no checkpoint at the signal; Snakemake's lock is left behind):
+#     snakemake --unlock, then the same command; the points resume from their last periodic checkpoint.
+mkdir -p "$T/k"
+interrupt "$T/k" KILL
+check "[ ! -e '$T/k/runs/toy2/pl0.2_ps0.8/summary.json' ] && [ -s '$T/k/runs/toy2/pl0.2_ps0.8/checkpoint.bin' ]" "the sweep was not killed mid-point"
+sm "$T/k" runs_toy2 --unlock > /dev/null 2>&1
+sm "$T/k" runs_toy2 --rerun-incomplete > "$T/k.out2" 2>&1; rc=$?
+check "[ $rc -eq 0 ]" "rerun after a hard kill failed (rc $rc): $(tail -10 "$T/k.out2")"
+for p in "${POINTS[@]}"; do
+  "$V" --out "$T/ref_$p" $(cat "$T/i/runs/toy2/$p/workflow_args.txt") 2>/dev/null
+  check "grep -q 'resuming from' '$T/i/runs/toy2/$p/workflow_simulate.log' && grep -q 'resuming from' '$T/k/runs/toy2/$p/workflow_simulate.log'" \
+    "point $p was not resumed from its checkpoint: $(cat "$T/i/runs/toy2/$p/workflow_simulate.log")"
+  for w in i k; do
+    check "cmp -s '$T/ref_$p/dump.lammpstrj' '$T/$w/runs/toy2/$p/dump.lammpstrj' && cmp -s '$T/ref_$p/series.csv' '$T/$w/runs/toy2/$p/series.csv'" \
+      "point $p: the resumed run ($w) differs from the uninterrupted one"
+    check "[ -s '$T/$w/runs/toy2/$p/analysis/psi6.csv' ]" "point $p ($w): no analysis after the resume"
+  done
+done
+unset SM_EXTRA
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Run one state point, or resume it from its checkpoint (called by workflow/Snakefile).
+# Usage: run_point.sh PROGRAM RUN_DIR THREADS [vibrated_mixture options...]
+#
+# RUN_DIR is not a Snakemake output (only RUN_DIR/summary.json is), so Snakemake never deletes it:
+# a point that was interrupted (Ctrl-C, SIGTERM, scancel, a wall-time limit, a crash) keeps its
+# checkpoint.bin and its outputs so far, and the next attempt continues it bit-identically with
+# `vibrated_mixture --resume`. The rule is:
+#   - RUN_DIR/checkpoint.bin exists and RUN_DIR/workflow_args.txt holds exactly the options asked
+#     for now: resume. For an interrupted run this continues it; for a run that had finished
+#     (Snakemake reruns it, e.g. after an edit of the Snakefile) it only rewrites summary.json
+#     from the final checkpoint, in a second: runs are deterministic, so recomputing a finished
+#     point with the same options would give the same bytes. Delete RUN_DIR to recompute it
+#     (e.g. after a change of the program).
+#   - otherwise (no checkpoint yet, or other options: a changed state point or profile): start
+#     afresh in RUN_DIR with --overwrite.
+# The thread count is not part of the comparison: results are bit-identical for any count.
+set -euo pipefail
+prog="$1" dir="$2" threads="$3"
+shift 3
+stamp="$dir/workflow_args.txt"
+want="$(printf '%s\n' "$@")"
+echo "run_point: $(date -u +%FT%TZ) on $(hostname)${SLURM_JOB_ID:+ in Slurm job $SLURM_JOB_ID}: $dir"
+if [[ -s "$dir/checkpoint.bin" && -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+  echo "run_point: resuming from $dir/checkpoint.bin"
+  "$prog" --resume "$dir" --threads "$threads"
+else
+  if [[ -e "$dir/checkpoint.bin" ]]; then
+    echo "run_point: $dir holds a run with other options; starting afresh"
+  fi
+  mkdir -p "$dir"
+  printf '%s\n' "$@" > "$stamp"
+  "$prog" --out "$dir" --overwrite --threads "$threads" "$@"
+fi
+echo "run_point: $(date -u +%FT%TZ) finished: $dir"

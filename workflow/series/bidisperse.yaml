@@ -1,0 +1,12 @@
+# Bidisperse: diameters uniform in d_l(1 +- 0.1) and d_s(1 +- 0.1), d_l = 3 mm, d_s = 1 mm,
+# random start, Gamma = 25, L = 50 mm. The paper's bidisperse state points (its bidisperse S(k) figure).
+description: "ratio 3, bidisperse +-10%, random start, L = 50 mm, Gamma = 25"
+points:
+  - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.2,  phi_small: 1.0,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.2,  phi_small: 1.2,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: random}
+  - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: random}
