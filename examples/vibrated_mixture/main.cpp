@@ -403,7 +403,7 @@ int main(int argc, char** argv) {
     }
     sim.emplace(make_simulation(c, std::move(p), resuming));
     if (resuming) {
-      binary_reader r = read_checkpoint_file((out.dir / "checkpoint.bin").string());
+      checkpoint_reader r((out.dir / "checkpoint.bin").string());
       sim->load(r);
       st.load(r);
     }
@@ -462,10 +462,10 @@ int main(int argc, char** argv) {
     std::fflush(out.series);
     st.dump_bytes = std::ftell(out.dump);
     st.series_bytes = std::ftell(out.series);
-    binary_writer w;
+    checkpoint_writer w((out.dir / "checkpoint.bin").string());
     sim->save(w);
     st.save(w);
-    write_checkpoint_file((out.dir / "checkpoint.bin").string(), w);
+    w.commit();
   };
 
   using clock = std::chrono::steady_clock;
@@ -473,8 +473,8 @@ int main(int argc, char** argv) {
   auto t_last_report = t_start;
   const std::int64_t first_step = sim->step_count();
   const double wall_before = st.wall_seconds;
-  binary_writer last_good;
-  sim->save(last_good);
+  if (!resuming) checkpoint(); // the state at step 0: a sentinel always has a good state to point to
+  std::int64_t last_good_step = sim->step_count();
   int rc = 0;
   try {
     // Run in chunks up to the next step at which something happens (sample, dump, checkpoint,
@@ -483,8 +483,7 @@ int main(int argc, char** argv) {
     while (sim->step_count() < total_steps) {
       const std::int64_t s0 = sim->step_count();
       std::int64_t target = std::min({total_steps, next_multiple(s0, c.sample_every), next_multiple(s0, dump_every),
-                                      next_multiple(s0, c.checkpoint_every), next_multiple(s0, 1024),
-                                      next_multiple(s0, 10000)});
+                                      next_multiple(s0, c.checkpoint_every), next_multiple(s0, 1024)});
       if (stop_after > 0) target = std::min(target, first_step + stop_after);
       sim->run(target - s0);
       const std::int64_t s = sim->step_count();
@@ -503,13 +502,10 @@ int main(int argc, char** argv) {
         }
       }
       if (in_window && s % dump_every == 0) write_dump_frame(out.dump, s, sim->particles(), lo, hi);
-      if (s % 10000 == 0) {
-        last_good = binary_writer{};
-        sim->save(last_good);
-      }
       if (s % c.checkpoint_every == 0) {
         st.wall_seconds = wall_before + std::chrono::duration<double>(clock::now() - t_start).count();
         checkpoint();
+        last_good_step = s;
       }
       if (stop_after > 0 && s - first_step >= stop_after) break;
       if ((s & 1023) == 0) {
@@ -530,10 +526,12 @@ int main(int argc, char** argv) {
     }
   } catch (const simulation_error& e) {
     std::fprintf(stderr, "%svibrated_mixture: stopped: %s\n", tty ? "\n" : "", e.what());
-    // Keep the last good state as the checkpoint and record the fault.
-    write_checkpoint_file((out.dir / "checkpoint_last_good.bin").string(), last_good);
+    // The last periodic checkpoint is the last good state: it stays, and the fault is recorded.
     write_json_atomic(out.dir / "fault.json", json{{"error", e.what()}, {"step", e.step}, {"particle", e.particle},
-                                                    {"last_good_checkpoint", "checkpoint_last_good.bin"}});
+                                                    {"last_good_checkpoint", "checkpoint.bin"},
+                                                    {"last_good_step", last_good_step}});
+    std::fprintf(stderr, "vibrated_mixture: the last good state (step %lld) is in %s/checkpoint.bin\n",
+                 static_cast<long long>(last_good_step), c.out.c_str());
     rc = 3;
   }
   if (tty) std::fputc('\n', stderr);

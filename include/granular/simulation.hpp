@@ -376,6 +376,14 @@ private:
       for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
       derive_touch_flags();
     }
+    release_old_list();
+  }
+
+  /// The previous list and its histories are dead once carried: free them (memory per
+  /// sphere matters at L = 100 mm; a rebuild every few hundred steps may allocate).
+  void release_old_list() {
+    old_list_ = pair_list{};
+    old_hist_ = std::vector<history_type>{};
   }
 
   void derive_touch_flags() {
@@ -540,6 +548,7 @@ private:
         for (auto& w : wall_hist_) w.resize(p_.size(), vec3::Zero());
         derive_touch_flags();
       }
+      release_old_list();
     }
   }
 

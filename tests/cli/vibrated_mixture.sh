@@ -97,7 +97,7 @@ check "grep -q 'warning: phi_l + phi_s = 0.7 < 1' '$T/w.err'" "no warning outsid
 
 # 7. Sentinel: a deliberately broken time step stops the run with step and particle.
 "$V" --out "$T/f" --t-end 0.01 --t-sample 0 --dt 4e-6 --unsafe-dt 2>"$T/f.err"; rc=$?
-check "[ $rc -eq 3 ] && grep -qE 'stopped: .* at step [0-9]+, particle [0-9]+' '$T/f.err' && [ -s '$T/f/fault.json' ] && [ -s '$T/f/checkpoint_last_good.bin' ] && [ ! -e '$T/f/summary.json' ]" \
+check "[ $rc -eq 3 ] && grep -qE 'stopped: .* at step [0-9]+, particle [0-9]+' '$T/f.err' && [ -s '$T/f/fault.json' ] && [ -s '$T/f/checkpoint.bin' ] && grep -q last_good_step '$T/f/fault.json' && [ ! -e '$T/f/summary.json' ]" \
   "sentinel did not stop the broken run (rc $rc): $(tail -2 "$T/f.err")"
 
 # 8. Start from a LAMMPS data file: the same state and the same trajectory.

@@ -1,14 +1,14 @@
 #pragma once
-// Checkpoint files: a magic header, a format version, a payload and its checksum. Written to
-// a temporary file, flushed to disk, then renamed over the old one, so a crash at any moment
-// leaves either the previous checkpoint or the new one, never a torn file.
+// Checkpoint files: magic, payload size, payload, FNV-1a checksum. Written by streaming into a
+// temporary file, flushed to disk, then renamed over the old one, so a crash at any moment
+// leaves either the previous checkpoint or the new one, never a torn file; no copy of the state
+// is held in memory. Reading verifies size and checksum before handing out any value.
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
+#include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <unistd.h>
@@ -19,42 +19,155 @@ namespace granular {
 
 inline constexpr char checkpoint_magic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '1'};
 
-/// FNV-1a over the payload: catches truncation and bit rot.
-inline std::uint64_t fnv1a(const std::vector<unsigned char>& b) {
+/// FNV-1a, incremental: catches truncation and bit rot.
+struct fnv1a_hash {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : b) { h ^= c; h *= 1099511628211ull; }
-  return h;
-}
-
-inline void write_checkpoint_file(const std::string& path, const binary_writer& payload) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw checkpoint_error("cannot write checkpoint '" + tmp + "'");
-  const auto& b = payload.bytes();
-  const std::uint64_t n = b.size(), h = fnv1a(b);
-  bool ok = std::fwrite(checkpoint_magic, 1, 8, f) == 8 && std::fwrite(&n, sizeof n, 1, f) == 1 &&
-            std::fwrite(b.data(), 1, b.size(), f) == b.size() && std::fwrite(&h, sizeof h, 1, f) == 1;
-  ok = ok && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw checkpoint_error("failed to write checkpoint '" + path + "'");
+  void add(const unsigned char* p, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) { h ^= p[k]; h *= 1099511628211ull; }
   }
+};
+
+/// Archive that streams into `path` (through `path.tmp`); commit() makes it the checkpoint.
+class checkpoint_writer {
+public:
+  explicit checkpoint_writer(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+    f_ = std::fopen(tmp_.c_str(), "wb");
+    if (!f_) throw checkpoint_error("cannot write checkpoint '" + tmp_ + "'");
+    const std::uint64_t zero = 0;
+    ok_ = std::fwrite(checkpoint_magic, 1, 8, f_) == 8 && std::fwrite(&zero, 8, 1, f_) == 1;
+  }
+  checkpoint_writer(const checkpoint_writer&) = delete;
+  checkpoint_writer& operator=(const checkpoint_writer&) = delete;
+  ~checkpoint_writer() {
+    if (f_) { // not committed: leave the previous checkpoint alone
+      std::fclose(f_);
+      std::remove(tmp_.c_str());
+    }
+  }
+
+  template <bitwise_storable T>
+  void put(const T& v) { bytes(&v, sizeof(T)); }
+  template <bitwise_storable T>
+  void put(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    if constexpr (!std::is_empty_v<T>) bytes(v.data(), v.size() * sizeof(T));
+  }
+  void put(const std::string& s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    bytes(s.data(), s.size());
+  }
+
+  void commit() {
+    const std::uint64_t n = size_;
+    ok_ = ok_ && std::fwrite(&hash_.h, 8, 1, f_) == 1 && std::fseek(f_, 8, SEEK_SET) == 0 &&
+          std::fwrite(&n, 8, 1, f_) == 1 && std::fflush(f_) == 0 && ::fsync(fileno(f_)) == 0;
+    ok_ = (std::fclose(f_) == 0) && ok_;
+    f_ = nullptr;
+    if (!ok_ || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+      std::remove(tmp_.c_str());
+      throw checkpoint_error("failed to write checkpoint '" + path_ + "'");
+    }
+  }
+
+private:
+  void bytes(const void* p, std::size_t n) {
+    if (n == 0) return;
+    hash_.add(static_cast<const unsigned char*>(p), n);
+    ok_ = ok_ && std::fwrite(p, 1, n, f_) == n;
+    size_ += n;
+  }
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+  bool ok_ = false;
+  std::uint64_t size_ = 0;
+  fnv1a_hash hash_;
+};
+
+/// Archive that reads a checkpoint written by checkpoint_writer, after checking it whole.
+class checkpoint_reader {
+public:
+  explicit checkpoint_reader(const std::string& path) : path_(path) {
+    f_ = std::fopen(path.c_str(), "rb");
+    if (!f_) throw checkpoint_error("cannot open checkpoint '" + path + "'");
+    char magic[8];
+    std::uint64_t n = 0;
+    if (std::fread(magic, 1, 8, f_) != 8 || !std::equal(magic, magic + 8, checkpoint_magic)) fail("is not a granular checkpoint");
+    if (std::fread(&n, 8, 1, f_) != 1) fail("is truncated");
+    // First pass: size and checksum, in chunks.
+    fnv1a_hash h;
+    std::vector<unsigned char> chunk(1 << 16);
+    std::uint64_t left = n;
+    while (left > 0) {
+      const std::size_t m = static_cast<std::size_t>(std::min<std::uint64_t>(left, chunk.size()));
+      if (std::fread(chunk.data(), 1, m, f_) != m) fail("is truncated");
+      h.add(chunk.data(), m);
+      left -= m;
+    }
+    std::uint64_t stored = 0;
+    if (std::fread(&stored, 8, 1, f_) != 1) fail("is truncated");
+    if (std::fgetc(f_) != EOF) fail("has trailing bytes (truncated or overwritten)");
+    if (stored != h.h) fail("is corrupt (checksum)");
+    size_ = n;
+    std::fseek(f_, 16, SEEK_SET);
+  }
+  checkpoint_reader(const checkpoint_reader&) = delete;
+  checkpoint_reader& operator=(const checkpoint_reader&) = delete;
+  ~checkpoint_reader() { if (f_) std::fclose(f_); }
+
+  template <bitwise_storable T>
+  void get(T& v) { bytes(static_cast<void*>(&v), sizeof(T)); }
+  template <bitwise_storable T>
+  void get(std::vector<T>& v) {
+    std::uint64_t n;
+    get(n);
+    if constexpr (std::is_empty_v<T>) {
+      v.assign(n, T{});
+    } else {
+      if (n * sizeof(T) > size_ - pos_) fail("is inconsistent (a field is longer than the file)");
+      v.resize(n);
+      bytes(static_cast<void*>(v.data()), n * sizeof(T));
+    }
+  }
+  void get(std::string& s) {
+    std::uint64_t n;
+    get(n);
+    if (n > size_ - pos_) fail("is inconsistent");
+    s.resize(n);
+    bytes(s.data(), n);
+  }
+  bool done() const { return pos_ == size_; }
+
+private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw checkpoint_error("checkpoint '" + path_ + "' " + what);
+  }
+  void bytes(void* p, std::size_t n) {
+    if (pos_ + n > size_ || std::fread(p, 1, n, f_) != n) fail("is truncated");
+    pos_ += n;
+  }
+  std::string path_;
+  std::FILE* f_ = nullptr;
+  std::uint64_t size_ = 0, pos_ = 0;
+};
+
+/// Write an in-memory archive as a checkpoint (tests, small states).
+inline void write_checkpoint_file(const std::string& path, const binary_writer& payload) {
+  checkpoint_writer w(path);
+  const auto& b = payload.bytes();
+  for (unsigned char c : b) w.put(c);
+  w.commit();
 }
 
+/// Read a whole checkpoint into memory (tests, small states).
 inline binary_reader read_checkpoint_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw checkpoint_error("cannot open checkpoint '" + path + "'");
-  std::vector<unsigned char> all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (all.size() < 24 || !std::equal(checkpoint_magic, checkpoint_magic + 8, all.begin()))
-    throw checkpoint_error("'" + path + "' is not a granular checkpoint");
-  std::uint64_t n, h;
-  std::memcpy(&n, all.data() + 8, 8);
-  if (all.size() != 24 + n) throw checkpoint_error("checkpoint '" + path + "' is truncated");
-  std::vector<unsigned char> payload(all.begin() + 16, all.begin() + 16 + static_cast<std::ptrdiff_t>(n));
-  std::memcpy(&h, all.data() + 16 + n, 8);
-  if (fnv1a(payload) != h) throw checkpoint_error("checkpoint '" + path + "' is corrupt (checksum)");
-  return binary_reader(std::move(payload));
+  checkpoint_reader r(path);
+  std::vector<unsigned char> all;
+  unsigned char c;
+  while (!r.done()) {
+    r.get(c);
+    all.push_back(c);
+  }
+  return binary_reader(std::move(all));
 }
 
 } // namespace granular
