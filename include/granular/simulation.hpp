@@ -115,121 +115,15 @@ public:
     if (steps <= 0) return;
     const int threads = std::max(1, s_.threads);
     ensure_thread_buffers(threads);
-    const real h = 0.5 * s_.dt, dt = s_.dt;
-    const std::size_t n = p_.size();
-    const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
-    real max_d2 = 0, sum_d2 = 0;
-    bool rebuild_now = false;
-    std::size_t wall_contacts = 0;
-    std::exception_ptr error;
-    std::size_t error_rank = static_cast<std::size_t>(-1);
-    const bool prof = s_.profile;
-    auto clock_now = [] { return std::chrono::steady_clock::now(); };
-    auto t_mark = clock_now();
-    // Adds the time since the last mark to a phase (master thread, after a barrier).
-    auto lap = [&](double& phase) {
-      if (!prof) return;
-      const auto now = clock_now();
-      phase += std::chrono::duration<double>(now - t_mark).count();
-      t_mark = now;
-    };
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-      const int tid = parallel::thread_id();
-      for (std::int64_t k = 0; k < steps; ++k) {
-#pragma omp single
-        {
-          max_d2 = 0;
-          sum_d2 = 0;
-          wall_contacts = 0;
-        }
-        {
-          auto v = view();
-          const real* __restrict ref = nullptr;
-          if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
-#pragma omp for schedule(static) reduction(max : max_d2) reduction(+ : sum_d2)
-          for (std::size_t i = 0; i < n; ++i) {
-            if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
-            integrator::begin_step(v, i, h, dt);
-            if constexpr (search_type::tracks_displacement) {
-              const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
-                         dz = v.x[3 * i + 2] - ref[3 * i + 2];
-              const real d2 = dx * dx + dy * dy + dz * dz;
-              max_d2 = d2 > max_d2 ? d2 : max_d2;
-              sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
-            }
-            const real mi = v.m[i];
-            v.f[3 * i] = mi * g[0];
-            v.f[3 * i + 1] = mi * g[1];
-            v.f[3 * i + 2] = mi * g[2];
-            if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
-          }
-        }
-#pragma omp single
-        {
-          lap(profile_.integrate);
-          try {
-            ++n_;
-            rebuild_now = search_.needs_rebuild(p_, max_d2) || !(sum_d2 == sum_d2);
-            if (rebuild_now) {
-              if constexpr (parallel_search) rebuild_begin();
-              else rebuild();
-            } else if (n_ % s_.check_interval == 0) {
-              check_finite();
-            }
-          } catch (...) {
-            error = std::current_exception();
-          }
-        }
-        if (error) break;
-        if constexpr (parallel_search)
-          if (rebuild_now) rebuild_rows(tid);
-#pragma omp master
-        lap(profile_.neighbor);
-        pair_phase(tid, error);
-#pragma omp master
-        lap(profile_.pairs);
-        if (error) break;
-        if constexpr (wall_count > 0) {
-          // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line.
-          const auto ws = wall_state(time());
-          const real* __restrict x = p_.position.data()->data();
-          const real* __restrict r = p_.radius.data();
-#pragma omp for schedule(static) reduction(+ : wall_contacts)
-          for (std::size_t i = 0; i < n; ++i) {
-            const real zi = x[3 * i + 2], ri = r[i];
-            bool touching = false;
-            for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
-            if constexpr (has_friction) touching |= wall_touch_[i] != 0;
-            if (touching || !(zi == zi)) [[unlikely]] {
-              try {
-                wall_contacts += wall_forces(i, ws, n_);
-              } catch (...) {
-#pragma omp critical(granular_error)
-                if (i < error_rank) { // the lowest sphere index, as a serial loop would report
-                  error_rank = i;
-                  error = std::current_exception();
-                }
-              }
-            }
-          }
-#pragma omp single
-          {
-            wall_contacts_ = wall_contacts;
-            lap(profile_.walls);
-          }
-          if (error) break;
-        }
-      }
-      if (!error) {
-        auto v = view();
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) integrator::end_step(v, i, h);
-#pragma omp master
-        lap(profile_.integrate);
-      }
+    run_shared sh;
+    sh.t_mark = std::chrono::steady_clock::now();
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+      run_team<true>(steps, sh);
+    } else {
+      run_team<false>(steps, sh); // no OpenMP runtime calls at all on one thread
     }
-    if (error) std::rethrow_exception(error);
+    if (sh.error) std::rethrow_exception(sh.error);
   }
 
   // --- state ------------------------------------------------------------------------------
@@ -332,6 +226,170 @@ private:
                                 std::to_string(pair_params_.species()) + ")");
   }
 
+  // --- work sharing: the same code runs on one thread (Par = false: plain loops) or on
+  // every thread of an OpenMP team (Par = true: the constructs are orphaned and bind to it).
+  template <bool Par, class F>
+  static void team_for(std::size_t n, F&& f) {
+    if constexpr (Par) {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) f(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) f(i);
+    }
+  }
+  template <bool Par, class F>
+  static void team_single(F&& f) {
+    if constexpr (Par) {
+#pragma omp single
+      f();
+    } else {
+      f();
+    }
+  }
+  template <bool Par, class F>
+  static void team_master(F&& f) {
+    if constexpr (Par) {
+#pragma omp master
+      f();
+    } else {
+      f();
+    }
+  }
+  template <bool Par, class F>
+  static void team_critical(F&& f) {
+    if constexpr (Par) {
+#pragma omp critical(granular_team)
+      f();
+    } else {
+      f();
+    }
+  }
+  template <bool Par>
+  static void team_barrier() {
+    if constexpr (Par) {
+#pragma omp barrier
+    }
+  }
+
+  /// What the threads of run() share.
+  struct run_shared {
+    real max_d2 = 0, sum_d2 = 0;
+    bool rebuild_now = false;
+    std::size_t wall_contacts = 0;
+    std::exception_ptr error;
+    std::size_t error_rank = static_cast<std::size_t>(-1);
+    std::chrono::steady_clock::time_point t_mark;
+  };
+
+  /// Adds the time since the last mark to a phase (one thread, after a barrier).
+  void lap(run_shared& sh, double& phase) {
+    if (!s_.profile) return;
+    const auto now = std::chrono::steady_clock::now();
+    phase += std::chrono::duration<double>(now - sh.t_mark).count();
+    sh.t_mark = now;
+  }
+
+  template <bool Par>
+  void run_team(std::int64_t steps, run_shared& sh) {
+    const int tid = parallel::thread_id();
+    const real h = 0.5 * s_.dt, dt = s_.dt;
+    const std::size_t n = p_.size();
+    const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
+    for (std::int64_t k = 0; k < steps; ++k) {
+      team_single<Par>([&] {
+        sh.max_d2 = 0;
+        sh.sum_d2 = 0;
+        sh.wall_contacts = 0;
+      });
+      {
+        auto v = view();
+        const real* __restrict ref = nullptr;
+        if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
+        real max_d2 = 0, sum_d2 = 0;
+        team_for<Par>(n, [&](std::size_t i) {
+          if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
+          integrator::begin_step(v, i, h, dt);
+          if constexpr (search_type::tracks_displacement) {
+            const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
+                       dz = v.x[3 * i + 2] - ref[3 * i + 2];
+            const real d2 = dx * dx + dy * dy + dz * dz;
+            max_d2 = d2 > max_d2 ? d2 : max_d2;
+            sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
+          }
+          const real mi = v.m[i];
+          v.f[3 * i] = mi * g[0];
+          v.f[3 * i + 1] = mi * g[1];
+          v.f[3 * i + 2] = mi * g[2];
+          if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
+        });
+        team_critical<Par>([&] { // max is order-free; the sum only carries NaN
+          sh.max_d2 = std::max(sh.max_d2, max_d2);
+          sh.sum_d2 += sum_d2;
+        });
+        team_barrier<Par>();
+      }
+      team_single<Par>([&] {
+        lap(sh, profile_.integrate);
+        try {
+          ++n_;
+          sh.rebuild_now = search_.needs_rebuild(p_, sh.max_d2) || !(sh.sum_d2 == sh.sum_d2);
+          if (sh.rebuild_now) {
+            if constexpr (parallel_search) rebuild_begin();
+            else rebuild();
+          } else if (n_ % s_.check_interval == 0) {
+            check_finite();
+          }
+        } catch (...) {
+          sh.error = std::current_exception();
+        }
+      });
+      if (sh.error) break;
+      if constexpr (parallel_search)
+        if (sh.rebuild_now) rebuild_rows<Par>(tid);
+      team_master<Par>([&] { lap(sh, profile_.neighbor); });
+      pair_phase<Par>(tid, sh.error);
+      team_master<Par>([&] { lap(sh, profile_.pairs); });
+      if (sh.error) break;
+      if constexpr (wall_count > 0) {
+        // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line.
+        const auto ws = wall_state(time());
+        const real* __restrict x = p_.position.data()->data();
+        const real* __restrict r = p_.radius.data();
+        std::size_t contacts = 0;
+        team_for<Par>(n, [&](std::size_t i) {
+          const real zi = x[3 * i + 2], ri = r[i];
+          bool touching = false;
+          for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
+          if constexpr (has_friction) touching |= wall_touch_[i] != 0;
+          if (touching || !(zi == zi)) [[unlikely]] {
+            try {
+              contacts += wall_forces(i, ws, n_);
+            } catch (...) {
+              team_critical<Par>([&] {
+                if (i < sh.error_rank) { // the lowest sphere index, as a serial loop would report
+                  sh.error_rank = i;
+                  sh.error = std::current_exception();
+                }
+              });
+            }
+          }
+        });
+        team_critical<Par>([&] { sh.wall_contacts += contacts; });
+        team_barrier<Par>();
+        team_single<Par>([&] {
+          wall_contacts_ = sh.wall_contacts;
+          lap(sh, profile_.walls);
+        });
+        if (sh.error) break;
+      }
+    }
+    if (!sh.error) {
+      auto v = view();
+      team_for<Par>(n, [&](std::size_t i) { integrator::end_step(v, i, h); });
+      team_master<Par>([&] { lap(sh, profile_.integrate); });
+    }
+  }
+
   /// Raw, non-aliasing pointers to the fields the integrator touches.
   using view_type = particle_view<has_friction>;
   view_type view() {
@@ -415,7 +473,7 @@ private:
       for (auto& t : p_.rotation.torque) t.setZero();
     ensure_thread_buffers(1);
     std::exception_ptr error;
-    pair_phase(0, error); // outside a parallel region its work-sharing runs on this thread
+    pair_phase<false>(0, error);
     if (error) std::rethrow_exception(error);
     if constexpr (wall_count > 0) {
       const auto ws = wall_state(time());
@@ -463,6 +521,7 @@ private:
 
   /// The pair loop of run(), called by every thread of the team: distance checks over this
   /// thread's rows, contacts evaluated into its buffer, then applied in list order.
+  template <bool Par>
   void pair_phase(int tid, std::exception_ptr& error) {
     const std::size_t n = p_.size();
     const real* __restrict x = p_.position.data()->data();
@@ -471,8 +530,7 @@ private:
     const index_t* __restrict offset = list_.offset.data();
     auto& buf = contact_buf_[tid];
     buf.clear();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    team_for<Par>(n, [&](std::size_t i) {
       const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
       const index_t end = offset[i + 1];
       for (index_t k = offset[i]; k < end; ++k) {
@@ -490,9 +548,8 @@ private:
           }
         }
       }
-    }
-#pragma omp single
-    {
+    });
+    team_single<Par>([&] {
       contacts_ = 0;
       worst_ = {};
       for (const auto& b : contact_buf_) // threads hold consecutive rows: list order
@@ -505,7 +562,7 @@ private:
           error = std::current_exception();
         }
       }
-    }
+    });
   }
 
   /// Serial part of a rebuild inside run(): checks, wrap, grids.
@@ -519,29 +576,27 @@ private:
   }
 
   /// Parallel part of a rebuild, called by every thread: search rows, assemble, carry histories.
+  template <bool Par>
   void rebuild_rows(int tid) {
     const std::size_t n = p_.size();
     auto& rows = row_buf_[tid];
     rows.clear();
     row_first_[tid] = n;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    team_for<Par>(n, [&](std::size_t i) {
       if (row_first_[tid] == n) row_first_[tid] = i;
       const std::size_t before = rows.size();
       search_.search_row(p_, boundary_, i, rows);
       row_count_[i] = static_cast<index_t>(rows.size() - before);
-    }
-#pragma omp single
-    {
+    });
+    team_single<Par>([&] {
       list_.clear(n);
       for (std::size_t i = 0; i < n; ++i) list_.offset.push_back(list_.offset.back() + row_count_[i]);
       list_.partner.resize(list_.offset.back());
-    }
+    });
     if (!rows.empty())
       std::copy(rows.begin(), rows.end(), list_.partner.begin() + list_.offset[row_first_[tid]]);
-#pragma omp barrier
-#pragma omp single
-    {
+    team_barrier<Par>();
+    team_single<Par>([&] {
       if constexpr (has_friction) {
         std::swap(pair_hist_, old_hist_);
         carry_pair_values(old_list_, old_hist_, list_, pair_hist_, history_type(vec3::Zero()));
@@ -549,7 +604,7 @@ private:
         derive_touch_flags();
       }
       release_old_list();
-    }
+    });
   }
 
   struct worst_overlap {
