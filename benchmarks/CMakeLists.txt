@@ -5,3 +5,6 @@ foreach(src IN LISTS bench_sources)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE granular::fftw benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+
+# Run time against error (issue 5): accuracy_collisions; scene_error.py and plot_accuracy.py drive it.
+add_subdirectory(accuracy)

@@ -212,10 +212,14 @@ particle_store<true> initial_particles(run_config& c, const counts& n) {
       if (a.diameter == d_max) large_type = a.type;
     for (const auto& a : d.atoms) {
       vec3 x = a.x - vec3(d.lo.x(), d.lo.y(), 0);
-      if (a.x.z() - 0.5 * a.diameter < 0 || a.x.z() + 0.5 * a.diameter > c.H)
-        refuse(c.init_from + ": atom " + std::to_string(a.id) + " at z = " + num(a.x.z()) +
-               " does not fit in the slab 0 < z < H = " + num(c.H));
-      p.add(x, a.v, 0.5 * a.diameter, a.density, a.type == large_type ? 0 : 1);
+      // A state taken from a running simulation has spheres in contact with a wall: allow
+      // overlaps up to 10% of the radius, refuse anything deeper or outside.
+      const double r = 0.5 * a.diameter;
+      if (a.x.z() - r < -0.1 * r || a.x.z() + r > c.H + 0.1 * r)
+        refuse(c.init_from + ": atom " + std::to_string(a.id) + " at z = " + num(a.x.z()) + " (radius " + num(r) +
+               ") does not fit in the slab 0 < z < H = " + num(c.H) + " (wall overlap allowed up to 10% of the radius)");
+      const index_t i = p.add(x, a.v, r, a.density, a.type == large_type ? 0 : 1);
+      p.rotation.omega[i] = a.omega;
     }
     // The file defines the state point: record it so that checks and summary agree.
     double sum_d[2] = {0, 0};

@@ -78,6 +78,7 @@ TEST_CASE("torn and corrupt checkpoints are refused", "[io][checkpoint]") {
 TEST_CASE("LAMMPS data files round-trip exactly", "[io][data]") {
   auto p = scene_particles();
   p.velocity[3] = vec3(0.1, -0.2, 0.3);
+  p.rotation.omega[5] = vec3(-40, 12.5, 3);
   const auto path = tmp("granular_roundtrip.data");
   write_lammps_data(path, p, vec3(0, 0, 0), vec3(0.015, 0.015, 3.5e-3));
   const auto d = read_lammps_data(path);
@@ -86,6 +87,7 @@ TEST_CASE("LAMMPS data files round-trip exactly", "[io][data]") {
   for (std::size_t i = 0; i < p.size(); ++i) {
     CHECK(d.atoms[i].x == p.position[i]);
     CHECK(d.atoms[i].v == p.velocity[i]);
+    CHECK(d.atoms[i].omega == p.rotation.omega[i]);
     CHECK(d.atoms[i].diameter == 2 * p.radius[i]);
     CHECK(d.atoms[i].type == p.species[i] + 1);
     CHECK(d.atoms[i].density == 1000.0);

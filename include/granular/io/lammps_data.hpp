@@ -27,6 +27,7 @@ struct lammps_data {
     int type;
     real diameter, density;
     vec3 x, v;
+    vec3 omega = vec3::Zero(); ///< from the Velocities section's wx wy wz, when present
   };
   std::vector<atom> atoms; ///< sorted by id
 };
@@ -124,11 +125,13 @@ inline lammps_data read_lammps_data(const std::string& path) {
       out.atoms.push_back(at);
     } else if (section == "Velocities") {
       long id;
-      vec3 v;
-      if (!(a >> id >> v[0] >> v[1] >> v[2])) fail("expected 'id vx vy vz'");
+      vec3 v, w = vec3::Zero();
+      if (!(a >> id >> v[0] >> v[1] >> v[2])) fail("expected 'id vx vy vz [wx wy wz]'");
+      a >> w[0] >> w[1] >> w[2]; // atom_style sphere writes the angular velocity too
       auto it = index.find(id);
       if (it == index.end()) fail("velocity for unknown atom id " + std::to_string(id));
       out.atoms[it->second].v = v;
+      out.atoms[it->second].omega = a ? w : vec3::Zero();
     }
   }
   if (n_atoms < 0) throw data_file_error(path + ": no 'N atoms' header line");
