@@ -228,11 +228,18 @@ private:
 
   // --- work sharing: the same code runs on one thread (Par = false: plain loops) or on
   // every thread of an OpenMP team (Par = true: the constructs are orphaned and bind to it).
+  /// The spheres [begin, end) a thread owns: a fixed contiguous block per thread, so that
+  /// every pass gives a sphere to the same thread (its data stays in that core's cache).
+  static std::pair<std::size_t, std::size_t> owned_range(std::size_t n) {
+    const auto t = static_cast<std::size_t>(parallel::thread_id()), T = static_cast<std::size_t>(parallel::team_size());
+    return {n * t / T, n * (t + 1) / T};
+  }
   template <bool Par, class F>
   static void team_for(std::size_t n, F&& f) {
     if constexpr (Par) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) f(i);
+      const auto [b, e] = owned_range(n);
+      for (std::size_t i = b; i < e; ++i) f(i);
+#pragma omp barrier
     } else {
       for (std::size_t i = 0; i < n; ++i) f(i);
     }
@@ -506,11 +513,16 @@ private:
     return {i, j, sphere_contact<law>(p_, i, j, d, r2, pair_params_(p_.species[i], p_.species[j]), h, s_.dt)};
   }
 
-  void apply(const contact_record& r) {
-    const auto& c = r.c;
+  /// Count a contact and track the deepest overlap (sentinel).
+  void note(const contact_record& r) {
     ++contacts_;
     const real r_min = std::min(p_.radius[r.i], p_.radius[r.j]);
-    if (c.delta > worst_.ratio * r_min) worst_ = {c.delta / r_min, c.delta, r_min, r.i, r.j};
+    if (r.c.delta > worst_.ratio * r_min) worst_ = {r.c.delta / r_min, r.c.delta, r_min, r.i, r.j};
+  }
+
+  void apply(const contact_record& r) {
+    const auto& c = r.c;
+    note(r);
     p_.force[r.i] += c.force_i;
     p_.force[r.j] -= c.force_i;
     if constexpr (has_friction) {
@@ -549,11 +561,31 @@ private:
         }
       }
     });
+    if constexpr (Par) {
+      // Each thread adds the contacts' forces to the spheres it owns, walking all buffers in
+      // list order: every sphere gets its sum in the serial order, and no core writes another
+      // core's spheres.
+      const auto [b, e] = owned_range(n);
+      for (const auto& buf_t : contact_buf_)
+        for (const auto& c : buf_t) {
+          if (c.i >= b && c.i < e) {
+            p_.force[c.i] += c.c.force_i;
+            if constexpr (has_friction) p_.rotation.torque[c.i] += c.c.torque_i;
+          }
+          if (c.j >= b && c.j < e) {
+            p_.force[c.j] -= c.c.force_i;
+            if constexpr (has_friction) p_.rotation.torque[c.j] += c.c.torque_j;
+          }
+        }
+    }
     team_single<Par>([&] {
       contacts_ = 0;
       worst_ = {};
       for (const auto& b : contact_buf_) // threads hold consecutive rows: list order
-        for (const auto& c : b) apply(c);
+        for (const auto& c : b) {
+          if constexpr (Par) note(c);
+          else apply(c);
+        }
       pair_contacts_ = contacts_;
       if (worst_.ratio > s_.overlap_limit) {
         try {
@@ -583,7 +615,7 @@ private:
     rows.clear();
     row_first_[tid] = n;
     team_for<Par>(n, [&](std::size_t i) {
-      if (row_first_[tid] == n) row_first_[tid] = i;
+      if (row_first_[tid] == n) row_first_[tid] = i; // blocks are contiguous and in thread order
       const std::size_t before = rows.size();
       search_.search_row(p_, boundary_, i, rows);
       row_count_[i] = static_cast<index_t>(rows.size() - before);
