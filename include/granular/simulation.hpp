@@ -116,7 +116,6 @@ public:
     const int threads = std::max(1, s_.threads);
     ensure_thread_buffers(threads);
     run_shared sh;
-    sh.slots.resize(static_cast<std::size_t>(threads));
     sh.t_mark = std::chrono::steady_clock::now();
     if (threads > 1) {
 #pragma omp parallel num_threads(threads)
@@ -245,29 +244,10 @@ private:
       for (std::size_t i = 0; i < n; ++i) f(i);
     }
   }
-  /// As team_for, without the closing barrier (the caller publishes partials, then waits).
-  template <bool Par, class F>
-  static void team_for_nowait(std::size_t n, F&& f) {
-    if constexpr (Par) {
-      const auto [b, e] = owned_range(n);
-      for (std::size_t i = b; i < e; ++i) f(i);
-    } else {
-      for (std::size_t i = 0; i < n; ++i) f(i);
-    }
-  }
   template <bool Par, class F>
   static void team_single(F&& f) {
     if constexpr (Par) {
 #pragma omp single
-      f();
-    } else {
-      f();
-    }
-  }
-  template <bool Par, class F>
-  static void team_single_nowait(F&& f) {
-    if constexpr (Par) {
-#pragma omp single nowait
       f();
     } else {
       f();
@@ -298,18 +278,11 @@ private:
     }
   }
 
-  /// One thread's partial results of a pass, on its own cache line (no critical sections).
-  struct alignas(64) thread_slot {
-    real max_d2 = 0, sum_d2 = 0;
-    std::size_t wall_contacts = 0;
-  };
-
   /// What the threads of run() share.
   struct run_shared {
     real max_d2 = 0, sum_d2 = 0;
     bool rebuild_now = false;
     std::size_t wall_contacts = 0;
-    std::vector<thread_slot> slots;
     std::exception_ptr error;
     std::size_t error_rank = static_cast<std::size_t>(-1);
     std::chrono::steady_clock::time_point t_mark;
@@ -329,14 +302,18 @@ private:
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
-    thread_slot& slot = sh.slots[static_cast<std::size_t>(tid)];
     for (std::int64_t k = 0; k < steps; ++k) {
+      team_single<Par>([&] {
+        sh.max_d2 = 0;
+        sh.sum_d2 = 0;
+        sh.wall_contacts = 0;
+      });
       {
         auto v = view();
         const real* __restrict ref = nullptr;
         if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
         real max_d2 = 0, sum_d2 = 0;
-        team_for_nowait<Par>(n, [&](std::size_t i) {
+        team_for<Par>(n, [&](std::size_t i) {
           if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
           integrator::begin_step(v, i, h, dt);
           if constexpr (search_type::tracks_displacement) {
@@ -352,17 +329,13 @@ private:
           v.f[3 * i + 2] = mi * g[2];
           if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
         });
-        slot.max_d2 = max_d2; // published, then one barrier
-        slot.sum_d2 = sum_d2;
+        team_critical<Par>([&] { // max is order-free; the sum only carries NaN
+          sh.max_d2 = std::max(sh.max_d2, max_d2);
+          sh.sum_d2 += sum_d2;
+        });
         team_barrier<Par>();
       }
       team_single<Par>([&] {
-        sh.max_d2 = 0;
-        sh.sum_d2 = 0;
-        for (const auto& sl : sh.slots) { // max is order-free; the sum only carries NaN
-          sh.max_d2 = std::max(sh.max_d2, sl.max_d2);
-          sh.sum_d2 += sl.sum_d2;
-        }
         lap(sh, profile_.integrate);
         try {
           ++n_;
@@ -390,7 +363,7 @@ private:
         const real* __restrict x = p_.position.data()->data();
         const real* __restrict r = p_.radius.data();
         std::size_t contacts = 0;
-        team_for_nowait<Par>(n, [&](std::size_t i) {
+        team_for<Par>(n, [&](std::size_t i) {
           const real zi = x[3 * i + 2], ri = r[i];
           bool touching = false;
           for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
@@ -408,12 +381,10 @@ private:
             }
           }
         });
-        slot.wall_contacts = contacts;
+        team_critical<Par>([&] { sh.wall_contacts += contacts; });
         team_barrier<Par>();
-        team_single_nowait<Par>([&] { // nothing below waits for this
-          std::size_t total = 0;
-          for (const auto& sl : sh.slots) total += sl.wall_contacts;
-          wall_contacts_ = total;
+        team_single<Par>([&] {
+          wall_contacts_ = sh.wall_contacts;
           lap(sh, profile_.walls);
         });
         if (sh.error) break;
