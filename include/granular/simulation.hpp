@@ -369,15 +369,18 @@ private:
           for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
           if constexpr (has_friction) touching |= wall_touch_[i] != 0;
           if (touching || !(zi == zi)) [[unlikely]] {
-            try {
+            // A sphere that would fault is not evaluated here (no exception leaves a thread's
+            // share of the loop): the lowest such index is noted, and one thread raises its
+            // fault below, with the message the serial loop gives.
+            bool faulty = !(zi == zi);
+            for (std::size_t w = 0; w < wall_count; ++w) {
+              const real dist = ws[w].s * (zi - ws[w].z);
+              faulty |= (ri - dist > 0) && (dist < 0 || ri - dist > s_.overlap_limit * ri);
+            }
+            if (faulty) {
+              team_critical<Par>([&] { sh.error_rank = std::min(sh.error_rank, i); });
+            } else {
               contacts += wall_forces(i, ws, n_);
-            } catch (...) {
-              team_critical<Par>([&] {
-                if (i < sh.error_rank) { // the lowest sphere index, as a serial loop would report
-                  sh.error_rank = i;
-                  sh.error = std::current_exception();
-                }
-              });
             }
           }
         });
@@ -386,6 +389,14 @@ private:
         team_single<Par>([&] {
           wall_contacts_ = sh.wall_contacts;
           lap(sh, profile_.walls);
+          if (sh.error_rank != static_cast<std::size_t>(-1)) {
+            try {
+              wall_forces(sh.error_rank, ws, n_); // throws the sentinel's error
+              sh.error = std::make_exception_ptr(simulation_error(fault::not_finite, n_, static_cast<std::int64_t>(sh.error_rank), "non-finite position"));
+            } catch (...) {
+              sh.error = std::current_exception();
+            }
+          }
         });
         if (sh.error) break;
       }
