@@ -25,14 +25,19 @@ defaults:
   init: random          # random | separated
   omega: 890            # [rad/s]; Gamma = A omega^2 / g = 25 (2810: Gamma = 250)
   t_end: 5.0            # simulated time [s] (issue 6: at least 5 s of shaking)
-  t_sample: 3.0         # start of the sampling (and dump) window [s]
-  sample_every: 100000  # steps between samples and dump frames (0.03 s at dt = 3e-7)
-  dt: 3.0e-7            # [s], or 'auto'
+  t_sample: 1.0         # start of the sampling (and dump) window [s]: dumps from 1 s on, so
+                        # that successive windows (1-2, 2-3, 3-4, 4-5 s) show convergence
+  sample_every: 100000  # steps between samples and dump frames (0.04 s at dt = 4e-7)
+  dt: 4.0e-7            # [s], or 'auto': 4e-7 s is the largest step within 1% (docs/accuracy.md)
   checkpoint_every: 1000000   # steps between checkpoints (what an interrupted point loses at most)
   convention: lammps-2021
   seed: 1
 
-# Extra options given to structure_analysis (besides --type 1 --dt <dt of the run>).
+# The analysis of a point (g(R), S(k), Psi6) averages the frames of the last analysis_window
+# seconds of the run (t_end - analysis_window to t_end; the earlier frames are kept for the
+# convergence windows of scripts/reproduction.py).
+analysis_window: 2.0
+# Extra options given to structure_analysis (besides --type 1 --dt <dt> --from <step>).
 analysis_args: ""
 
 # Resources of one state point on a cluster (Slurm): wall time [min], memory [MB].
@@ -53,6 +58,7 @@ profiles:
     mem_mb: 500
     analysis_runtime: 10
     analysis_mem_mb: 500
+    analysis_window: 1.0
     overrides:
       L: 0.02
       t_end: 0.003

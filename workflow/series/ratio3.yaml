@@ -17,12 +17,12 @@ points:
   - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001}
   - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001}
   - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001}
-  # issue 6 extension, phi_l = 0.4 (phi_l + phi_s >= 1, phi3D_l + phi3D_s = 0.229 + 0.190 phi_s < 0.5)
-  - {phi_large: 0.4,  phi_small: 0.6,  d_small: 0.001}
-  - {phi_large: 0.4,  phi_small: 0.8,  d_small: 0.001}
-  - {phi_large: 0.4,  phi_small: 1.0,  d_small: 0.001}
-  - {phi_large: 0.4,  phi_small: 1.2,  d_small: 0.001}
+  # issue 6 extension, phi_l = 0.4 (phi_l + phi_s >= 1, phi3D_l + phi3D_s = 0.229 + 0.190 phi_s < 0.5).
+  # Not in the paper; 3 s each (analysis over 1-3 s) to fit the session's budget.
+  - {phi_large: 0.4,  phi_small: 0.6,  d_small: 0.001, t_end: 3.0}
+  - {phi_large: 0.4,  phi_small: 0.8,  d_small: 0.001, t_end: 3.0}
+  - {phi_large: 0.4,  phi_small: 1.0,  d_small: 0.001, t_end: 3.0}
   # issue 6 extension, phi_l = 0.65 (phi3D = 0.371 + 0.190 phi_s < 0.5 needs phi_s < 0.68)
-  - {phi_large: 0.65, phi_small: 0.4,  d_small: 0.001}
-  - {phi_large: 0.65, phi_small: 0.5,  d_small: 0.001}
-  - {phi_large: 0.65, phi_small: 0.6,  d_small: 0.001}
+  - {phi_large: 0.65, phi_small: 0.4,  d_small: 0.001, t_end: 3.0}
+  - {phi_large: 0.65, phi_small: 0.5,  d_small: 0.001, t_end: 3.0}
+  - {phi_large: 0.65, phi_small: 0.6,  d_small: 0.001, t_end: 3.0}

@@ -1,0 +1,275 @@
+#!/usr/bin/python3
+"""Tables and figures of the reproduction study (issue 6, docs/reproduction.md).
+
+Reads the state-point folders of a sweep (workflow/Snakefile: RUNS/<series>/<point>/ with the
+run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --out:
+
+    results.csv        one row per point: parameters, counts, cost (wall seconds, ns per
+                       particle-step), temperatures and contacts, Psi6 (mean, error, 1/sqrt(N_l)
+                       floor), g(R) contact peak and the largest peak beyond contact, S(k) maximum
+    windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
+                       (structure_analysis --from/--to over the same dump; convergence evidence)
+    convergence.png    g(R) per window and Psi6 against window for the points of --converge
+    psi6_windows.png   Psi6 against window time for every point of the main series
+    peaks.png          g(R) contact peak and outer peak against phi_s for each phi_l (finding 1)
+    convention.png     g(R) of the points of the convention series against the same points of the
+                       main series over the same window (physical e = 0.70 vs lammps-2021)
+    convention.csv     their Psi6 and peaks side by side
+
+Usage (from the repository root, after `snakemake -c2 all_ratio3 all_convention`):
+
+    /usr/bin/python3 scripts/reproduction.py --runs runs/sweep \
+        --analyse build/examples/structure_analysis/structure_analysis --out docs/reproduction
+
+Window analyses are cached in <point>/windows/ (delete them to recompute).
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_structure import read_csv  # noqa: E402
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def rdf_peaks(folder):
+    """Contact peak: max g over R/d_l in [0.9, 1.2]; outer peak: the max over (1.2, 2.5] and its R."""
+    d = read_csv(os.path.join(folder, "rdf.csv"))
+    r, g = d["r_over_d"], d["g"]
+    near = (r >= 0.9) & (r <= 1.2)
+    far = (r > 1.2) & (r <= 2.5)
+    i = np.argmax(np.where(far, g, -np.inf))
+    tail = (r > 3.0)
+    return {"g_contact": float(g[near].max()), "g_outer": float(g[i]), "R_outer": float(r[i]),
+            "g_tail_dev": float(np.abs(g[tail] - 1.0).mean()) if tail.any() else float("nan")}
+
+
+def series_means(path, t_from):
+    """Means of the series.csv columns over time >= t_from."""
+    d = read_csv(path)
+    sel = d["time"] >= t_from - 1e-12
+    return {k: float(np.mean(v[sel])) for k, v in d.items() if k != "time" and sel.any()}
+
+
+def points_of(runs, series):
+    base = os.path.join(runs, series)
+    if not os.path.isdir(base):
+        return []
+    out = []
+    for name in sorted(os.listdir(base)):
+        folder = os.path.join(base, name)
+        if os.path.exists(os.path.join(folder, "analysis", "summary.json")):
+            out.append(folder)
+    return out
+
+
+def window_analysis(folder, analyse, dt, t0, t1):
+    """structure_analysis of the dump frames with t0 <= t < t1 (cached in windows/)."""
+    out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}")
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        cmd = [analyse, "--type", "1", "--dt", repr(dt), "--from", str(round(t0 / dt)),
+               "--to", str(round(t1 / dt) - 1), "--quiet", "--out", out, os.path.join(folder, "dump.lammpstrj")]
+        subprocess.run(cmd, check=True)
+    return out
+
+
+def point_record(series, folder):
+    s = load_json(os.path.join(folder, "summary.json"))
+    a = load_json(os.path.join(folder, "analysis", "summary.json"))
+    p = s["parameters"]
+    dt = float(p["dt"])
+    t_from = a["timesteps"]["first"] * dt
+    rec = {"series": series, "point": os.path.basename(folder), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
+           "d_s": p["d_small"], "convention": s["convention"], "N_l": s["particles"]["large"],
+           "N_s": s["particles"]["small"], "dt": dt, "t_end": s["time"], "steps": s["steps"],
+           "analysis_from": t_from, "frames": a["frames"], "wall_seconds": s["wall_seconds"],
+           "ns_per_particle_step": s["ns_per_particle_step"],
+           "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"], "psi6_floor": a["psi6"]["floor"],
+           "S_max": a["sk"]["peak"]["S"], "k_max_d": math.hypot(a["sk"]["peak"]["kx"], a["sk"]["peak"]["ky"]),
+           "voronoi_mean_neighbors": a["voronoi"]["mean_neighbors_last_frame"]}
+    rec.update(rdf_peaks(os.path.join(folder, "analysis")))
+    m = series_means(os.path.join(folder, "series.csv"), t_from)
+    for k in ("T_h_large", "T_z_large", "T_h_small", "T_z_small", "contacts_per_particle"):
+        rec[k] = m.get(k, float("nan"))
+    return rec
+
+
+def write_csv(path, rows):
+    if not rows:
+        return
+    keys = list(rows[0].keys())
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    print(f"reproduction: wrote {path}")
+
+
+def save(fig, path):
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    print(f"reproduction: wrote {path}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", default="runs/sweep")
+    ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
+    ap.add_argument("--out", default="docs/reproduction")
+    ap.add_argument("--series", default="ratio3", help="main series (default: ratio3)")
+    ap.add_argument("--convention-series", default="convention")
+    ap.add_argument("--window", type=float, default=1.0, help="convergence window length [s]")
+    ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.8"],
+                    help="points of the main series drawn in convergence.png")
+    args = ap.parse_args(argv)
+    if not os.access(args.analyse, os.X_OK):
+        print(f"reproduction: {args.analyse} is not an executable structure_analysis", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+
+    main_pts = points_of(args.runs, args.series)
+    conv_pts = points_of(args.runs, args.convention_series)
+    if not main_pts:
+        print(f"reproduction: no analysed point under {args.runs}/{args.series}", file=sys.stderr)
+        return 2
+    records = [point_record(args.series, f) for f in main_pts] + \
+              [point_record(args.convention_series, f) for f in conv_pts]
+    records.sort(key=lambda r: (r["series"] != args.series, r["phi_l"], r["phi_s"]))
+    write_csv(os.path.join(args.out, "results.csv"), records)
+
+    # --- successive windows
+    wrows, wfolders = [], {}
+    for series, pts in ((args.series, main_pts), (args.convention_series, conv_pts)):
+        for folder in pts:
+            s = load_json(os.path.join(folder, "summary.json"))
+            p = s["parameters"]
+            dt, t_s, t_e = float(p["dt"]), float(p["t_sample"]), float(s["time"])
+            n = int(math.floor((t_e - t_s) / args.window + 1e-9))
+            for k in range(n):
+                t0, t1 = t_s + k * args.window, t_s + (k + 1) * args.window
+                wf = window_analysis(folder, args.analyse, dt, t0, t1)
+                wfolders[(series, os.path.basename(folder), t0)] = wf
+                a = load_json(os.path.join(wf, "summary.json"))
+                row = {"series": series, "point": os.path.basename(folder), "phi_l": p["phi_large"],
+                       "phi_s": p["phi_small"], "t0": t0, "t1": t1, "frames": a["frames"],
+                       "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"]}
+                row.update(rdf_peaks(wf))
+                wrows.append(row)
+    write_csv(os.path.join(args.out, "windows.csv"), wrows)
+
+    # --- convergence figure: g(R) per window for the chosen points, Psi6 per window
+    conv = [c for c in args.converge if any(r["point"] == c and r["series"] == args.series for r in wrows)]
+    if conv:
+        fig, axes = plt.subplots(1, len(conv) + 1, figsize=(4.5 * (len(conv) + 1), 3.6), squeeze=False)
+        for ax, name in zip(axes[0], conv):
+            rows = [r for r in wrows if r["series"] == args.series and r["point"] == name]
+            colours = plt.cm.plasma(np.linspace(0.0, 0.85, len(rows)))
+            for r, c in zip(rows, colours):
+                d = read_csv(os.path.join(wfolders[(args.series, name, r["t0"])], "rdf.csv"))
+                ax.plot(d["r_over_d"], d["g"], color=c, lw=1.1, label=f"{r['t0']:g}-{r['t1']:g} s")
+            ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+            ax.set_xlim(0, 5)
+            ax.set_xlabel(r"$R/d_l$")
+            ax.set_ylabel(r"$g(R)$")
+            ax.set_title(rf"({rows[0]['phi_l']:g}, {rows[0]['phi_s']:g}): g(R) per window", fontsize=10)
+            ax.legend(fontsize=8, frameon=False)
+        ax = axes[0][-1]
+        for name, c in zip(conv, ("C0", "C3", "C2", "C1")):
+            rows = [r for r in wrows if r["series"] == args.series and r["point"] == name]
+            tm = [(r["t0"] + r["t1"]) / 2 for r in rows]
+            ax.errorbar(tm, [r["psi6"] for r in rows], yerr=[r["psi6_err"] for r in rows], marker="o", ms=4,
+                        capsize=3, color=c, label=f"({rows[0]['phi_l']:g}, {rows[0]['phi_s']:g})")
+        ax.set_xlabel("window centre [s]")
+        ax.set_ylabel(r"$\Psi_6$")
+        ax.set_ylim(0, None)
+        ax.set_title(r"$\Psi_6$ per window", fontsize=10)
+        ax.legend(fontsize=8, frameon=False)
+        save(fig, os.path.join(args.out, "convergence.png"))
+
+    # --- Psi6 per window, every point of the main series
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    names = sorted({(r["phi_l"], r["phi_s"], r["point"]) for r in wrows if r["series"] == args.series})
+    colours = plt.cm.viridis(np.linspace(0, 0.9, len(names)))
+    for (pl, ps, name), c in zip(names, colours):
+        rows = [r for r in wrows if r["series"] == args.series and r["point"] == name]
+        ax.errorbar([(r["t0"] + r["t1"]) / 2 for r in rows], [r["psi6"] for r in rows],
+                    yerr=[r["psi6_err"] for r in rows], color=c, marker="o", ms=3, capsize=2, lw=1,
+                    label=f"({pl:g}, {ps:g})")
+    ax.set_xlabel("window centre [s]")
+    ax.set_ylabel(r"$\Psi_6$")
+    ax.set_ylim(0, None)
+    ax.legend(fontsize=6, frameon=False, ncol=2, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    save(fig, os.path.join(args.out, "psi6_windows.png"))
+
+    # --- g(R) peaks against phi_s (finding 1)
+    main_rec = [r for r in records if r["series"] == args.series]
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for phi_l, c in zip(sorted({r["phi_l"] for r in main_rec}), ("C0", "C1", "C2", "C3", "C4")):
+        rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
+        ps = [r["phi_s"] for r in rs]
+        axes[0].plot(ps, [r["g_contact"] for r in rs], "o-", color=c, label=rf"$\phi_l = {phi_l:g}$")
+        axes[1].plot(ps, [r["g_outer"] for r in rs], "o-", color=c, label=rf"$\phi_l = {phi_l:g}$")
+        for r in rs:
+            axes[1].annotate(f"{r['R_outer']:.2f}", (r["phi_s"], r["g_outer"]), fontsize=6,
+                             textcoords="offset points", xytext=(2, 3))
+    axes[0].set_ylabel(r"contact peak: max $g$, $0.9 \leq R/d_l \leq 1.2$")
+    axes[1].set_ylabel(r"outer peak: max $g$, $1.2 < R/d_l \leq 2.5$ (label: $R/d_l$)")
+    for ax in axes:
+        ax.set_xlabel(r"$\phi_s$")
+        ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+        ax.legend(fontsize=8, frameon=False)
+    save(fig, os.path.join(args.out, "peaks.png"))
+
+    # --- convention comparison: the same window of both series
+    crow = []
+    if conv_pts:
+        fig, axes = plt.subplots(1, len(conv_pts), figsize=(4.5 * len(conv_pts), 3.6), squeeze=False)
+        for ax, folder in zip(axes[0], conv_pts):
+            name = os.path.basename(folder)
+            cw = sorted(t0 for (s, n, t0) in wfolders if s == args.convention_series and n == name)
+            if not cw:
+                continue
+            t0 = cw[-1]  # the last window of the (shorter) convention run
+            row = {"point": name}
+            for series, colour, label in ((args.series, "C0", "lammps-2021 (e ~ 0.78)"),
+                                          (args.convention_series, "C3", "physical (e = 0.70)")):
+                key = (series, name, t0)
+                if key not in wfolders:
+                    continue
+                d = read_csv(os.path.join(wfolders[key], "rdf.csv"))
+                ax.plot(d["r_over_d"], d["g"], color=colour, lw=1.2, label=label)
+                w = next(r for r in wrows if r["series"] == series and r["point"] == name and r["t0"] == t0)
+                tag = "lammps2021" if series == args.series else "physical"
+                row.update({"window": f"{w['t0']:g}-{w['t1']:g} s", f"psi6_{tag}": w["psi6"],
+                            f"psi6_err_{tag}": w["psi6_err"], f"g_contact_{tag}": w["g_contact"],
+                            f"g_outer_{tag}": w["g_outer"], f"R_outer_{tag}": w["R_outer"]})
+            crow.append(row)
+            ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+            ax.set_xlim(0, 5)
+            ax.set_xlabel(r"$R/d_l$")
+            ax.set_ylabel(r"$g(R)$")
+            ax.set_title(f"{name}, window {t0:g}-{t0 + args.window:g} s", fontsize=10)
+            ax.legend(fontsize=8, frameon=False)
+        save(fig, os.path.join(args.out, "convention.png"))
+        write_csv(os.path.join(args.out, "convention.csv"), crow)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
