@@ -6,7 +6,8 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
 
     results.csv        one row per point: parameters, counts, cost (wall seconds, ns per
                        particle-step), temperatures and contacts, Psi6 (mean, error, 1/sqrt(N_l)
-                       floor), g(R) contact peak and the largest peak beyond contact, S(k) maximum
+                       floor), the local order <|psi6_i|>, g(R) contact peak and the largest peak
+                       beyond contact, S(k) maximum
     windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
                        (structure_analysis --from/--to over the same dump; convergence evidence)
     convergence.png    g(R) per window and Psi6 against window for the points of --converge
@@ -78,28 +79,35 @@ def points_of(runs, series):
     return out
 
 
-def window_analysis(folder, analyse, dt, t0, t1):
-    """structure_analysis of the dump frames with t0 <= t < t1 (cached in windows/)."""
-    out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}")
+def window_analysis(folder, analyse, dt, t0, t1, last=False):
+    """structure_analysis of the dump frames with t0 <= t < t1 (t <= t1 if last), cached in
+    windows/."""
+    out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}" + ("-final" if last else ""))
     if not os.path.exists(os.path.join(out, "summary.json")):
         cmd = [analyse, "--type", "1", "--dt", repr(dt), "--from", str(round(t0 / dt)),
-               "--to", str(round(t1 / dt) - 1), "--quiet", "--out", out, os.path.join(folder, "dump.lammpstrj")]
+               "--to", str(round(t1 / dt) - (0 if last else 1)), "--quiet", "--out", out,
+               os.path.join(folder, "dump.lammpstrj")]
         subprocess.run(cmd, check=True)
     return out
 
 
-def point_record(series, folder):
+def point_record(series, folder, analyse):
     s = load_json(os.path.join(folder, "summary.json"))
     a = load_json(os.path.join(folder, "analysis", "summary.json"))
     p = s["parameters"]
     dt = float(p["dt"])
     t_from = a["timesteps"]["first"] * dt
+    # the same frames again with this structure_analysis (it may report more, e.g. psi6_local)
+    final = load_json(os.path.join(window_analysis(folder, analyse, dt, t_from, float(s["time"]), last=True),
+                                   "summary.json"))
+    local = final.get("psi6_local", {})
     rec = {"series": series, "point": os.path.basename(folder), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
            "d_s": p["d_small"], "convention": s["convention"], "N_l": s["particles"]["large"],
            "N_s": s["particles"]["small"], "dt": dt, "t_end": s["time"], "steps": s["steps"],
            "analysis_from": t_from, "frames": a["frames"], "wall_seconds": s["wall_seconds"],
            "ns_per_particle_step": s["ns_per_particle_step"],
            "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"], "psi6_floor": a["psi6"]["floor"],
+           "psi6_local": local.get("mean", float("nan")), "psi6_local_err": local.get("stderr", float("nan")),
            "S_max": a["sk"]["peak"]["S"], "k_max_d": math.hypot(a["sk"]["peak"]["kx"], a["sk"]["peak"]["ky"]),
            "voronoi_mean_neighbors": a["voronoi"]["mean_neighbors_last_frame"]}
     rec.update(rdf_peaks(os.path.join(folder, "analysis")))
@@ -148,8 +156,8 @@ def main(argv=None):
     if not main_pts:
         print(f"reproduction: no analysed point under {args.runs}/{args.series}", file=sys.stderr)
         return 2
-    records = [point_record(args.series, f) for f in main_pts] + \
-              [point_record(args.convention_series, f) for f in conv_pts]
+    records = [point_record(args.series, f, args.analyse) for f in main_pts] + \
+              [point_record(args.convention_series, f, args.analyse) for f in conv_pts]
     records.sort(key=lambda r: (r["series"] != args.series, r["phi_l"], r["phi_s"]))
     write_csv(os.path.join(args.out, "results.csv"), records)
 
@@ -168,7 +176,8 @@ def main(argv=None):
                 a = load_json(os.path.join(wf, "summary.json"))
                 row = {"series": series, "point": os.path.basename(folder), "phi_l": p["phi_large"],
                        "phi_s": p["phi_small"], "t0": t0, "t1": t1, "frames": a["frames"],
-                       "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"]}
+                       "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"],
+                       "psi6_local": a.get("psi6_local", {}).get("mean", float("nan"))}
                 row.update(rdf_peaks(wf))
                 wrows.append(row)
     write_csv(os.path.join(args.out, "windows.csv"), wrows)
@@ -236,6 +245,25 @@ def main(argv=None):
         ax.legend(fontsize=8, frameon=False)
     save(fig, os.path.join(args.out, "peaks.png"))
 
+    # --- global and local hexatic order against phi_s (findings 2 and 3)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for phi_l, c in zip(sorted({r["phi_l"] for r in main_rec}), ("C0", "C1", "C2", "C3", "C4")):
+        rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
+        ps = [r["phi_s"] for r in rs]
+        axes[0].errorbar(ps, [r["psi6"] for r in rs], yerr=[r["psi6_err"] for r in rs], marker="o", ms=4,
+                         capsize=3, color=c, label=rf"$\phi_l = {phi_l:g}$")
+        axes[0].plot(ps, [r["psi6_floor"] for r in rs], ls="--", lw=0.8, color=c)
+        axes[1].errorbar(ps, [r["psi6_local"] for r in rs], yerr=[r["psi6_local_err"] for r in rs], marker="o",
+                         ms=4, capsize=3, color=c, label=rf"$\phi_l = {phi_l:g}$")
+    axes[0].plot([], [], color="0.4", ls="--", lw=0.8, label=r"floor $1/\sqrt{N_l}$")
+    axes[0].set_ylabel(r"global $\Psi_6$")
+    axes[1].set_ylabel(r"local $\langle |\psi_{6,i}| \rangle$")
+    for ax in axes:
+        ax.set_xlabel(r"$\phi_s$")
+        ax.set_ylim(0, None)
+        ax.legend(fontsize=8, frameon=False)
+    save(fig, os.path.join(args.out, "psi6_global_local.png"))
+
     # --- convention comparison: the same window of both series
     crow = []
     if conv_pts:
@@ -257,7 +285,7 @@ def main(argv=None):
                 w = next(r for r in wrows if r["series"] == series and r["point"] == name and r["t0"] == t0)
                 tag = "lammps2021" if series == args.series else "physical"
                 row.update({"window": f"{w['t0']:g}-{w['t1']:g} s", f"psi6_{tag}": w["psi6"],
-                            f"psi6_err_{tag}": w["psi6_err"], f"g_contact_{tag}": w["g_contact"],
+                            f"psi6_err_{tag}": w["psi6_err"], f"psi6_local_{tag}": w["psi6_local"], f"g_contact_{tag}": w["g_contact"],
                             f"g_outer_{tag}": w["g_outer"], f"R_outer_{tag}": w["R_outer"]})
             crow.append(row)
             ax.axhline(1.0, color="0.5", lw=0.8, ls=":")

@@ -220,6 +220,8 @@ int run(const settings& s) {
 
   nlohmann::ordered_json j;
   j["psi6"] = {{"mean", json_number(hex.mean())}, {"stderr", json_number(hex.standard_error())}, {"floor", hex.floor()}};
+  j["psi6_local"] = {{"mean", json_number(hex.mean_local())}, {"stderr", json_number(hex.standard_error_local())},
+                     {"definition", "<(1/N) sum_i |psi6_i|> (orientation-blind local order)"}};
   j["frames"] = frames;
   j["particles"] = n_large;
   j["timesteps"] = {{"first", first_step}, {"last", last_step}};

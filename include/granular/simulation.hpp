@@ -116,6 +116,7 @@ public:
     const int threads = std::max(1, s_.threads);
     ensure_thread_buffers(threads);
     run_shared sh;
+    sh.slots.resize(static_cast<std::size_t>(threads));
     sh.t_mark = std::chrono::steady_clock::now();
     if (threads > 1) {
 #pragma omp parallel num_threads(threads)
@@ -244,10 +245,29 @@ private:
       for (std::size_t i = 0; i < n; ++i) f(i);
     }
   }
+  /// As team_for, without the closing barrier (the caller publishes partials, then waits).
+  template <bool Par, class F>
+  static void team_for_nowait(std::size_t n, F&& f) {
+    if constexpr (Par) {
+      const auto [b, e] = owned_range(n);
+      for (std::size_t i = b; i < e; ++i) f(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) f(i);
+    }
+  }
   template <bool Par, class F>
   static void team_single(F&& f) {
     if constexpr (Par) {
 #pragma omp single
+      f();
+    } else {
+      f();
+    }
+  }
+  template <bool Par, class F>
+  static void team_single_nowait(F&& f) {
+    if constexpr (Par) {
+#pragma omp single nowait
       f();
     } else {
       f();
@@ -278,11 +298,24 @@ private:
     }
   }
 
+  /// One thread's partial results of a pass, on its own cache line (no critical sections).
+  struct worst_overlap {
+    real ratio = 0, delta = 0, radius = 0;
+    index_t i = 0, j = 0;
+  };
+
+  struct alignas(64) thread_slot {
+    real max_d2 = 0, sum_d2 = 0;
+    std::size_t wall_contacts = 0, pair_contacts = 0;
+    worst_overlap worst;
+  };
+
   /// What the threads of run() share.
   struct run_shared {
     real max_d2 = 0, sum_d2 = 0;
     bool rebuild_now = false;
     std::size_t wall_contacts = 0;
+    std::vector<thread_slot> slots;
     std::exception_ptr error;
     std::size_t error_rank = static_cast<std::size_t>(-1);
     std::chrono::steady_clock::time_point t_mark;
@@ -302,18 +335,14 @@ private:
     const real h = 0.5 * s_.dt, dt = s_.dt;
     const std::size_t n = p_.size();
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
+    thread_slot& slot = sh.slots[static_cast<std::size_t>(tid)];
     for (std::int64_t k = 0; k < steps; ++k) {
-      team_single<Par>([&] {
-        sh.max_d2 = 0;
-        sh.sum_d2 = 0;
-        sh.wall_contacts = 0;
-      });
       {
         auto v = view();
         const real* __restrict ref = nullptr;
         if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
         real max_d2 = 0, sum_d2 = 0;
-        team_for<Par>(n, [&](std::size_t i) {
+        team_for_nowait<Par>(n, [&](std::size_t i) {
           if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
           integrator::begin_step(v, i, h, dt);
           if constexpr (search_type::tracks_displacement) {
@@ -329,13 +358,17 @@ private:
           v.f[3 * i + 2] = mi * g[2];
           if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
         });
-        team_critical<Par>([&] { // max is order-free; the sum only carries NaN
-          sh.max_d2 = std::max(sh.max_d2, max_d2);
-          sh.sum_d2 += sum_d2;
-        });
+        slot.max_d2 = max_d2; // published, then one barrier
+        slot.sum_d2 = sum_d2;
         team_barrier<Par>();
       }
       team_single<Par>([&] {
+        sh.max_d2 = 0;
+        sh.sum_d2 = 0;
+        for (const auto& sl : sh.slots) { // max is order-free; the sum only carries NaN
+          sh.max_d2 = std::max(sh.max_d2, sl.max_d2);
+          sh.sum_d2 += sl.sum_d2;
+        }
         lap(sh, profile_.integrate);
         try {
           ++n_;
@@ -354,16 +387,18 @@ private:
       if constexpr (parallel_search)
         if (sh.rebuild_now) rebuild_rows<Par>(tid);
       team_master<Par>([&] { lap(sh, profile_.neighbor); });
-      pair_phase<Par>(tid, sh.error);
+      pair_phase<Par>(tid, slot, sh);
       team_master<Par>([&] { lap(sh, profile_.pairs); });
-      if (sh.error) break;
+      if constexpr (!Par)
+        if (sh.error) break;
       if constexpr (wall_count > 0) {
-        // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line.
+        // Walls after the pairs (LAMMPS's order): a pass over z, contacts out of line. Each
+        // thread adds to the spheres it owns (the gather's partition), so no barrier before.
         const auto ws = wall_state(time());
         const real* __restrict x = p_.position.data()->data();
         const real* __restrict r = p_.radius.data();
         std::size_t contacts = 0;
-        team_for<Par>(n, [&](std::size_t i) {
+        team_for_nowait<Par>(n, [&](std::size_t i) {
           const real zi = x[3 * i + 2], ri = r[i];
           bool touching = false;
           for (std::size_t w = 0; w < wall_count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
@@ -384,21 +419,39 @@ private:
             }
           }
         });
-        team_critical<Par>([&] { sh.wall_contacts += contacts; });
+        slot.wall_contacts = contacts;
         team_barrier<Par>();
-        team_single<Par>([&] {
-          wall_contacts_ = sh.wall_contacts;
-          lap(sh, profile_.walls);
-          if (sh.error_rank != static_cast<std::size_t>(-1)) {
+        if (team_fault<Par>(sh)) break;
+        // Every thread reads error_rank after the barrier, so all take the same branch.
+        if (sh.error_rank != static_cast<std::size_t>(-1)) [[unlikely]] {
+          team_single<Par>([&] {
             try {
               wall_forces(sh.error_rank, ws, n_); // throws the sentinel's error
               sh.error = std::make_exception_ptr(simulation_error(fault::not_finite, n_, static_cast<std::int64_t>(sh.error_rank), "non-finite position"));
             } catch (...) {
               sh.error = std::current_exception();
             }
+          });
+          break;
+        }
+        team_single_nowait<Par>([&] { // bookkeeping only: nothing below waits for it
+          std::size_t walls = 0, pairs = 0;
+          for (const auto& sl : sh.slots) {
+            walls += sl.wall_contacts;
+            pairs += sl.pair_contacts;
           }
+          wall_contacts_ = walls;
+          if constexpr (Par) pair_contacts_ = pairs;
+          lap(sh, profile_.walls);
         });
-        if (sh.error) break;
+      } else if constexpr (Par) {
+        team_barrier<Par>();
+        if (team_fault<Par>(sh)) break;
+        team_single_nowait<Par>([&] {
+          std::size_t pairs = 0;
+          for (const auto& sl : sh.slots) pairs += sl.pair_contacts;
+          pair_contacts_ = pairs;
+        });
       }
     }
     if (!sh.error) {
@@ -490,9 +543,10 @@ private:
     if constexpr (has_friction)
       for (auto& t : p_.rotation.torque) t.setZero();
     ensure_thread_buffers(1);
-    std::exception_ptr error;
-    pair_phase<false>(0, error);
-    if (error) std::rethrow_exception(error);
+    run_shared sh;
+    thread_slot slot;
+    pair_phase<false>(0, slot, sh);
+    if (sh.error) std::rethrow_exception(sh.error);
     if constexpr (wall_count > 0) {
       const auto ws = wall_state(time());
       std::size_t contacts = 0;
@@ -545,7 +599,7 @@ private:
   /// The pair loop of run(), called by every thread of the team: distance checks over this
   /// thread's rows, contacts evaluated into its buffer, then applied in list order.
   template <bool Par>
-  void pair_phase(int tid, std::exception_ptr& error) {
+  void pair_phase(int tid, thread_slot& slot, run_shared& sh) {
     const std::size_t n = p_.size();
     const real* __restrict x = p_.position.data()->data();
     const real* __restrict r = p_.radius.data();
@@ -589,23 +643,51 @@ private:
           }
         }
     }
-    team_single<Par>([&] {
+    if constexpr (Par) {
+      // This thread's count and worst overlap, in its buffer's (list) order; the team combines
+      // the slots in thread order after the next barrier (pair_verdict), so no barrier here.
+      std::size_t count = 0;
+      worst_overlap worst;
+      for (const auto& c : buf) {
+        ++count;
+        const real r_min = std::min(r[c.i], r[c.j]);
+        if (c.c.delta > worst.ratio * r_min) worst = {c.c.delta / r_min, c.c.delta, r_min, c.i, c.j};
+      }
+      slot.pair_contacts = count;
+      slot.worst = worst;
+    } else {
       contacts_ = 0;
       worst_ = {};
-      for (const auto& b : contact_buf_) // threads hold consecutive rows: list order
-        for (const auto& c : b) {
-          if constexpr (Par) note(c);
-          else apply(c);
-        }
+      for (const auto& c : buf) apply(c);
       pair_contacts_ = contacts_;
-      if (worst_.ratio > s_.overlap_limit) {
-        try {
-          overlap_fault(worst_.i, worst_.delta, worst_.radius, ("sphere " + std::to_string(worst_.j)).c_str());
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-    });
+      if (worst_.ratio > s_.overlap_limit) sh.error = overlap_error(worst_);
+    }
+  }
+
+  std::exception_ptr overlap_error(const worst_overlap& w) const {
+    try {
+      overlap_fault(w.i, w.delta, w.radius, ("sphere " + std::to_string(w.j)).c_str());
+    } catch (...) {
+      return std::current_exception();
+    }
+  }
+
+  /// The team's pair verdict, after a barrier that follows pair_phase: every thread combines
+  /// the slots in thread order (= list order, as a serial loop), so all get the same answer;
+  /// on an overlap fault one thread records it and all return true (leave the step loop).
+  template <bool Par>
+  bool team_fault(run_shared& sh) {
+    if constexpr (!Par) {
+      return false; // the serial pair_phase has checked already
+    } else {
+      worst_overlap worst;
+      for (const auto& sl : sh.slots)
+        if (sl.worst.ratio > worst.ratio) worst = sl.worst;
+      if (!(worst.ratio > s_.overlap_limit)) [[likely]]
+        return false;
+      team_single<Par>([&] { sh.error = overlap_error(worst); });
+      return true;
+    }
   }
 
   /// Serial part of a rebuild inside run(): checks, wrap, grids.
@@ -649,11 +731,6 @@ private:
       release_old_list();
     });
   }
-
-  struct worst_overlap {
-    real ratio = 0, delta = 0, radius = 0;
-    index_t i = 0, j = 0;
-  };
 
   struct wall_now {
     real z, v;

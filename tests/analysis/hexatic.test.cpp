@@ -63,3 +63,38 @@ TEST_CASE("hexatic: a hexagonal patch in a random background gives intermediate 
   CHECK(bond_phase6({1.0, 0.0}) == std::complex<double>(1.0, 0.0));
   CHECK(std::abs(bond_phase6({0.0, 2.0}) - std::complex<double>(-1.0, 0.0)) < 1e-15);
 }
+
+TEST_CASE("hexatic: local order sees hexagonal domains that the global Psi6 averages out", "[analysis][hexatic]") {
+  // Left half: a triangular lattice; right half: the same lattice turned by 30 degrees, so that
+  // exp(6 i theta) flips sign: the domains cancel in Psi6, while each sphere's own psi6 stays
+  // near 1 away from the seams.
+  const double a = 1.0;
+  const auto lat = triangular_lattice(40, 46, a);
+  const periodic_box box = lat.box;
+  std::vector<Eigen::Vector2d> p;
+  for (const auto& x : lat.points)
+    if (x.x() < 0.5 * box.lx - 0.5 * a) p.push_back(x);
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  const Eigen::Vector2d centre(0.75 * box.lx, 0.5 * box.ly);
+  for (int i = -80; i <= 80; ++i)
+    for (int j = -80; j <= 80; ++j) {
+      const Eigen::Vector2d q(a * (i + 0.5 * j), a * j * std::sqrt(3.0) / 2);
+      const Eigen::Vector2d x = centre + Eigen::Vector2d(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+      if (x.x() >= 0.5 * box.lx + 0.5 * a && x.x() < box.lx - 0.5 * a && x.y() >= 0 && x.y() < box.ly - 0.5 * a)
+        p.push_back(x);
+    }
+  hexatic_order h;
+  const double psi = h.sample(p, box);
+  CHECK(psi < 0.25);
+  CHECK(h.mean_local() > 0.75);
+  // a single perfect domain: both measures are 1
+  hexatic_order one;
+  CHECK(std::abs(one.sample(lat.points, lat.box) - 1.0) < 1e-9);
+  CHECK(std::abs(one.mean_local() - 1.0) < 1e-9);
+  // uncorrelated points: the local order is well above the global floor, and below 1
+  hexatic_order rnd;
+  const periodic_box big{50.0, 50.0};
+  for (int f = 0; f < 5; ++f) rnd.sample(random_points(400, big, 900 + f), big, f);
+  CHECK(rnd.mean_local() > 3.0 * rnd.floor());
+  CHECK(rnd.mean_local() < 0.6);
+}

@@ -64,3 +64,42 @@ TEST_CASE("a fault found by several threads names the same sphere as the serial 
   CHECK(particle[1] == particle[0]);
   CHECK(step[1] == step[0]);
 }
+
+TEST_CASE("a pair overlap fault seen by several threads is the serial loop's fault", "[integrate][threads][sentinel]") {
+  // Two head-on pairs at 300 m/s, one in each thread's block, plus a sphere driven into the
+  // floor in the same step: every thread count reports the same pair fault (pairs are checked
+  // before walls, as in the serial loop) at the same step, with the same message.
+  particle_store<true> p;
+  for (int k = 0; k < 64; ++k)
+    p.add(vec3(1e-3 + 2.5e-3 * (k % 8), 1e-3 + 2.5e-3 * (k / 8), 1.75e-3), vec3::Zero(), 0.5e-3, 1000, 1);
+  for (std::size_t i : {9u, 49u}) {
+    p.position[i].x() = p.position[i - 1].x() + 1.05e-3;
+    p.velocity[i] = vec3(-300, 0, 0);
+    p.velocity[i - 1] = vec3(300, 0, 0);
+  }
+  p.position[30].z() = 0.6e-3;
+  p.velocity[30] = vec3(0, 0, -300);
+  std::int64_t particle[3] = {-1, -1, -1}, step[3] = {-1, -1, -1};
+  std::string what[3];
+  int kind[3] = {-1, -1, -1};
+  for (int t : {1, 2, 3}) {
+    auto s = make(t, p);
+    try {
+      s.run(200);
+    } catch (const simulation_error& e) {
+      particle[t - 1] = e.particle;
+      step[t - 1] = e.step;
+      what[t - 1] = e.what();
+      kind[t - 1] = static_cast<int>(e.kind);
+    }
+  }
+  CHECK(kind[0] == static_cast<int>(fault::overlap));
+  CHECK(what[0].find("with sphere") != std::string::npos);
+  for (int t : {1, 2}) {
+    INFO("threads = " << t + 1);
+    CHECK(particle[t] == particle[0]);
+    CHECK(step[t] == step[0]);
+    CHECK(what[t] == what[0]);
+    CHECK(kind[t] == kind[0]);
+  }
+}

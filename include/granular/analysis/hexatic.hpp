@@ -9,6 +9,9 @@
 // <Psi6> the average over sampled frames with a block-average standard error
 // (block_average.hpp). Uncorrelated disorder gives Psi6 ~ 1/sqrt(N) (the finite-size floor,
 // reported by floor()); a perfect triangular lattice gives 1, a square lattice 0.
+// The local order <(1/N) sum_i |psi6_i|> (mean_local()) sees hexagonal patches whatever their
+// orientation: polycrystalline domains have local order near 1 while the global Psi6 stays low
+// (e.g. Bernard and Krauth, PRL 107, 155704 (2011), for the two measures).
 // exp(6 i theta) is computed as ((dx + i dy)/r)^6 (no trigonometric calls).
 #ifndef GRANULAR_ANALYSIS_HEXATIC_HPP
 #define GRANULAR_ANALYSIS_HEXATIC_HPP
@@ -49,6 +52,14 @@ inline void local_psi6(const periodic_voronoi& tess, std::vector<std::complex<do
   }
 }
 
+/// (1/N) sum_i |psi6_i|.
+[[nodiscard]] inline double mean_abs_psi6(std::span<const std::complex<double>> local) noexcept {
+  if (local.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& z : local) s += std::abs(z);
+  return s / static_cast<double>(local.size());
+}
+
 /// |(1/N) sum_i psi6_i|.
 [[nodiscard]] inline double global_psi6(std::span<const std::complex<double>> local) noexcept {
   if (local.empty()) return 0.0;
@@ -65,7 +76,7 @@ struct hexatic_options {
 class hexatic_order {
  public:
   explicit hexatic_order(hexatic_options options = {})
-      : opt_(options), tess_(options.voronoi), acc_(1, options.max_blocks) {}
+      : opt_(options), tess_(options.voronoi), acc_(1, options.max_blocks), acc_local_(1, options.max_blocks) {}
 
   /// Tessellates the frame, computes psi6_i and appends Psi6 to the time series; returns Psi6.
   double sample(std::span<const Eigen::Vector2d> points, const periodic_box& box, double time = 0.0) {
@@ -75,6 +86,7 @@ class hexatic_order {
     times_.push_back(time);
     values_.push_back(psi);
     acc_.add(psi);
+    acc_local_.add(mean_abs_psi6(local_));
     n_ = points.size();
     return psi;
   }
@@ -83,6 +95,7 @@ class hexatic_order {
     times_.clear();
     values_.clear();
     acc_.reset();
+    acc_local_.reset();
   }
 
   [[nodiscard]] std::size_t frames() const noexcept { return values_.size(); }
@@ -95,6 +108,9 @@ class hexatic_order {
   [[nodiscard]] double mean() const noexcept { return acc_.mean(); }
   /// Block-average standard error of mean() (NaN with fewer than 2 frames).
   [[nodiscard]] double standard_error() const noexcept { return acc_.standard_error(); }
+  /// Local hexatic order <(1/N) sum_i |psi6_i|> over the frames, and its standard error.
+  [[nodiscard]] double mean_local() const noexcept { return acc_local_.mean(); }
+  [[nodiscard]] double standard_error_local() const noexcept { return acc_local_.standard_error(); }
   /// Finite-size floor 1/sqrt(N) of the last frame.
   [[nodiscard]] double floor() const noexcept {
     return n_ ? 1.0 / std::sqrt(static_cast<double>(n_)) : std::numeric_limits<double>::quiet_NaN();
@@ -107,7 +123,7 @@ class hexatic_order {
  private:
   hexatic_options opt_;
   periodic_voronoi tess_;
-  block_average acc_;
+  block_average acc_, acc_local_;
   std::vector<std::complex<double>> local_;
   std::vector<double> times_, values_;
   std::size_t n_ = 0;
