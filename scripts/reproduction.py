@@ -12,10 +12,12 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
                        (structure_analysis --from/--to over the same dump; convergence evidence)
     convergence.png    g(R) per window and Psi6 against window for the points of --converge
     psi6_windows.png   Psi6 against window time for every point of the main series
-    peaks.png          g(R) contact peak and outer peak against phi_s for each phi_l (finding 1)
+    peaks.png          g(R) contact peak, outer peak and large-large contacts per large sphere
+                       against phi_s for each phi_l (finding 1)
     convention.png     g(R) of the points of the convention series against the same points of the
                        main series over the same window (physical e = 0.70 vs lammps-2021)
     convention.csv     their Psi6 and peaks side by side
+    tables.md          the tables of docs/reproduction.md, in markdown
 
 Usage (from the repository root, after `snakemake -c2 all_ratio3 all_convention`):
 
@@ -40,7 +42,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_structure import read_csv  # noqa: E402
+from plot_structure import draw_snapshot, read_csv  # noqa: E402
+from plot_structure import LARGE_COLOUR, SMALL_COLOUR  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
 
 
 def load_json(path):
@@ -91,6 +95,91 @@ def window_analysis(folder, analyse, dt, t0, t1, last=False):
     return out
 
 
+def draw_data_file(ax, path, title):
+    """Discs of a LAMMPS data file (atom_style sphere: id type diameter density x y z), to scale."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    box, atoms, i = {}, [], 0
+    while i < len(lines):
+        w = lines[i].split()
+        if len(w) >= 4 and w[2] in ("xlo", "ylo"):
+            box[w[2]] = (float(w[0]), float(w[1]))
+        if lines[i].startswith("Atoms"):
+            i += 1
+            while i < len(lines) and (not lines[i].strip() or lines[i].split()[0].isdigit()):
+                if lines[i].strip():
+                    atoms.append([float(v) for v in lines[i].split()[:7]])
+                i += 1
+            break
+        i += 1
+    a = np.array(atoms)
+    diam, x, y = a[:, 2], a[:, 4], a[:, 5]
+    large = diam > 0.5 * (diam.min() + diam.max())
+    for sel, colour, z in ((~large, SMALL_COLOUR, 1), (large, LARGE_COLOUR, 2)):
+        if sel.any():
+            ax.add_collection(EllipseCollection(diam[sel], diam[sel], np.zeros(sel.sum()), units="xy",
+                                                offsets=np.column_stack([x[sel], y[sel]]),
+                                                offset_transform=ax.transData, facecolors=colour,
+                                                edgecolors="none", zorder=z))
+    ax.set_xlim(*box["xlo"])
+    ax.set_ylim(*box["ylo"])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title, fontsize=9)
+
+
+def large_contacts(dump, step_from, step_to=None, tol=1.02):
+    """Mean number of large-large contacts per large sphere (3D centre distance < tol * d_l,
+    x and y periodic) over the dump frames with step_from <= timestep (<= step_to), and the
+    mean height <z> of the large spheres: a direct measure of clustering (physics.md §5, 1)."""
+    counts, heights = [], []
+
+    def finish(frame):
+        if frame is None or not frame["rows"]:
+            return
+        a = np.array(frame["rows"], dtype=float)
+        x, y, z, rad = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+        lx, ly = frame["box"]
+        dx = x[:, None] - x[None, :]
+        dy = y[:, None] - y[None, :]
+        dx -= lx * np.round(dx / lx)
+        dy -= ly * np.round(dy / ly)
+        dz = z[:, None] - z[None, :]
+        r = np.sqrt(dx * dx + dy * dy + dz * dz)
+        touch = (r < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
+        counts.append(touch.sum() / len(x))
+        heights.append(z.mean())
+
+    frame, item, cols, box = None, None, None, []
+    with open(dump) as f:
+        for line in f:
+            if line.startswith("ITEM:"):
+                item = line[6:].strip()
+                if item.startswith("ATOMS"):
+                    cols = {c: i for i, c in enumerate(item.split()[1:])}
+                elif item.startswith("BOX"):
+                    box = []
+                continue
+            if item == "TIMESTEP":
+                finish(frame)
+                step = int(line)
+                keep = step >= step_from and (step_to is None or step <= step_to)
+                frame = {"rows": [], "box": None} if keep else None
+            elif item.startswith("BOX"):
+                lo, hi = (float(v) for v in line.split()[:2])
+                box.append(hi - lo)
+                if frame is not None and len(box) == 2:
+                    frame["box"] = tuple(box)
+            elif item.startswith("ATOMS") and frame is not None:
+                w = line.split()
+                if w[cols["type"]] == "1":
+                    frame["rows"].append((w[cols["x"]], w[cols["y"]], w[cols["z"]], w[cols["radius"]]))
+    finish(frame)
+    return (float(np.mean(counts)) if counts else float("nan"),
+            float(np.mean(heights)) if heights else float("nan"))
+
+
 def point_record(series, folder, analyse):
     s = load_json(os.path.join(folder, "summary.json"))
     a = load_json(os.path.join(folder, "analysis", "summary.json"))
@@ -111,6 +200,8 @@ def point_record(series, folder, analyse):
            "S_max": a["sk"]["peak"]["S"], "k_max_d": math.hypot(a["sk"]["peak"]["kx"], a["sk"]["peak"]["ky"]),
            "voronoi_mean_neighbors": a["voronoi"]["mean_neighbors_last_frame"]}
     rec.update(rdf_peaks(os.path.join(folder, "analysis")))
+    rec["ll_contacts"], rec["z_large"] = large_contacts(os.path.join(folder, "dump.lammpstrj"),
+                                                        a["timesteps"]["first"])
     m = series_means(os.path.join(folder, "series.csv"), t_from)
     for k in ("T_h_large", "T_z_large", "T_h_small", "T_z_small", "contacts_per_particle"):
         rec[k] = m.get(k, float("nan"))
@@ -228,10 +319,11 @@ def main(argv=None):
 
     # --- g(R) peaks against phi_s (finding 1)
     main_rec = [r for r in records if r["series"] == args.series]
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6))
     for phi_l, c in zip(sorted({r["phi_l"] for r in main_rec}), ("C0", "C1", "C2", "C3", "C4")):
         rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
         ps = [r["phi_s"] for r in rs]
+        axes[2].plot(ps, [r["ll_contacts"] for r in rs], "o-", color=c, label=rf"$\phi_l = {phi_l:g}$")
         axes[0].plot(ps, [r["g_contact"] for r in rs], "o-", color=c, label=rf"$\phi_l = {phi_l:g}$")
         axes[1].plot(ps, [r["g_outer"] for r in rs], "o-", color=c, label=rf"$\phi_l = {phi_l:g}$")
         for r in rs:
@@ -239,11 +331,23 @@ def main(argv=None):
                              textcoords="offset points", xytext=(2, 3))
     axes[0].set_ylabel(r"contact peak: max $g$, $0.9 \leq R/d_l \leq 1.2$")
     axes[1].set_ylabel(r"outer peak: max $g$, $1.2 < R/d_l \leq 2.5$ (label: $R/d_l$)")
+    axes[2].set_ylabel("large-large contacts per large sphere")
     for ax in axes:
         ax.set_xlabel(r"$\phi_s$")
         ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
         ax.legend(fontsize=8, frameon=False)
     save(fig, os.path.join(args.out, "peaks.png"))
+
+    # --- snapshots at the start (t = 0) and the end of the run, one figure per phi_l
+    for phi_l in sorted({r["phi_l"] for r in main_rec}):
+        rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
+        fig, axes = plt.subplots(2, len(rs), figsize=(2.6 * len(rs), 5.4), squeeze=False)
+        for k, r in enumerate(rs):
+            folder = os.path.join(args.runs, args.series, r["point"])
+            draw_data_file(axes[0][k], os.path.join(folder, "initial.data"), f"({phi_l:g}, {r['phi_s']:g}), t = 0")
+            draw_snapshot(axes[1][k], os.path.join(folder, "dump.lammpstrj"),
+                          title=f"({phi_l:g}, {r['phi_s']:g}), t = {r['t_end']:g} s")
+        save(fig, os.path.join(args.out, f"snapshots_phil{phi_l:g}.png"))
 
     # --- global and local hexatic order against phi_s (findings 2 and 3)
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
@@ -296,7 +400,47 @@ def main(argv=None):
             ax.legend(fontsize=8, frameon=False)
         save(fig, os.path.join(args.out, "convention.png"))
         write_csv(os.path.join(args.out, "convention.csv"), crow)
+    write_tables(os.path.join(args.out, "tables.md"), records, wrows, crow, args)
     return 0
+
+
+def fmt_pm(v, e, digits=3):
+    if v != v:
+        return "n/a"
+    return f"{v:.{digits}f} ± {e:.{digits}f}" if e == e else f"{v:.{digits}f}"
+
+
+def write_tables(path, records, wrows, crow, args):
+    out = ["## State points (analysis window: the last 2 s, or 1-3 s for 3 s runs)", "",
+           "| series | (phi_l, phi_s) | N_l + N_s | t_end [s] | wall [min] | ns/particle-step | Psi6 | floor | "
+           "local <psi6> | g contact peak | outer peak (R/d_l) | l-l contacts per large | S_max |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in records:
+        out.append(f"| {r['series']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['N_l']} + {r['N_s']} | {r['t_end']:g} | "
+                   f"{r['wall_seconds'] / 60:.1f} | {r['ns_per_particle_step']:.1f} | "
+                   f"{fmt_pm(r['psi6'], r['psi6_err'])} | {r['psi6_floor']:.3f} | "
+                   f"{fmt_pm(r['psi6_local'], r['psi6_local_err'])} | {r['g_contact']:.2f} | "
+                   f"{r['g_outer']:.2f} ({r['R_outer']:.2f}) | {r['ll_contacts']:.3f} | {r['S_max']:.1f} |")
+    out += ["", "## Successive windows (convergence)", "",
+            "| series | point | window [s] | Psi6 | local <psi6> | g contact peak | outer peak (R/d_l) |",
+            "|---|---|---|---|---|---|---|"]
+    for w in wrows:
+        out.append(f"| {w['series']} | ({w['phi_l']:g}, {w['phi_s']:g}) | {w['t0']:g}-{w['t1']:g} | "
+                   f"{fmt_pm(w['psi6'], w['psi6_err'])} | {w['psi6_local']:.3f} | {w['g_contact']:.2f} | "
+                   f"{w['g_outer']:.2f} ({w['R_outer']:.2f}) |")
+    if crow:
+        out += ["", "## Conventions, same window", "",
+                "| point | window | Psi6 lammps-2021 | Psi6 physical | local lammps-2021 | local physical | "
+                "g contact l/p | outer peak l/p |", "|---|---|---|---|---|---|---|---|"]
+        for c in crow:
+            g = lambda k: c.get(k, float("nan"))
+            out.append(f"| {c['point']} | {c.get('window', '')} | {fmt_pm(g('psi6_lammps2021'), g('psi6_err_lammps2021'))} | "
+                       f"{fmt_pm(g('psi6_physical'), g('psi6_err_physical'))} | {g('psi6_local_lammps2021'):.3f} | "
+                       f"{g('psi6_local_physical'):.3f} | {g('g_contact_lammps2021'):.2f} / {g('g_contact_physical'):.2f} | "
+                       f"{g('g_outer_lammps2021'):.2f} / {g('g_outer_physical'):.2f} |")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+    print(f"reproduction: wrote {path}")
 
 
 if __name__ == "__main__":
