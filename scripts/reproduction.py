@@ -220,6 +220,15 @@ def write_csv(path, rows):
     print(f"reproduction: wrote {path}")
 
 
+def rdf_axes(ax, title):
+    ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+    ax.set_xlim(0, 5)
+    ax.set_xlabel(r"$R/d_l$")
+    ax.set_ylabel(r"$g(R)$")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, frameon=False)
+
+
 def save(fig, path):
     fig.savefig(path, dpi=130, bbox_inches="tight")
     plt.close(fig)
@@ -283,12 +292,7 @@ def main(argv=None):
             for r, c in zip(rows, colours):
                 d = read_csv(os.path.join(wfolders[(args.series, name, r["t0"])], "rdf.csv"))
                 ax.plot(d["r_over_d"], d["g"], color=c, lw=1.1, label=f"{r['t0']:g}-{r['t1']:g} s")
-            ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
-            ax.set_xlim(0, 5)
-            ax.set_xlabel(r"$R/d_l$")
-            ax.set_ylabel(r"$g(R)$")
-            ax.set_title(rf"({rows[0]['phi_l']:g}, {rows[0]['phi_s']:g}): g(R) per window", fontsize=10)
-            ax.legend(fontsize=8, frameon=False)
+            rdf_axes(ax, rf"({rows[0]['phi_l']:g}, {rows[0]['phi_s']:g}): g(R) per window")
         ax = axes[0][-1]
         for name, c in zip(conv, ("C0", "C3", "C2", "C1")):
             rows = [r for r in wrows if r["series"] == args.series and r["point"] == name]
@@ -392,12 +396,7 @@ def main(argv=None):
                             f"psi6_err_{tag}": w["psi6_err"], f"psi6_local_{tag}": w["psi6_local"], f"g_contact_{tag}": w["g_contact"],
                             f"g_outer_{tag}": w["g_outer"], f"R_outer_{tag}": w["R_outer"]})
             crow.append(row)
-            ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
-            ax.set_xlim(0, 5)
-            ax.set_xlabel(r"$R/d_l$")
-            ax.set_ylabel(r"$g(R)$")
-            ax.set_title(f"{name}, window {t0:g}-{t0 + args.window:g} s", fontsize=10)
-            ax.legend(fontsize=8, frameon=False)
+            rdf_axes(ax, f"{name}, window {t0:g}-{t0 + args.window:g} s")
         save(fig, os.path.join(args.out, "convention.png"))
         write_csv(os.path.join(args.out, "convention.csv"), crow)
     write_tables(os.path.join(args.out, "tables.md"), records, wrows, crow, args)
