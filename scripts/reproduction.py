@@ -11,6 +11,8 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
     windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
                        (structure_analysis --from/--to over the same dump; convergence evidence)
     convergence.png    g(R) per window and Psi6 against window for the points of --converge
+    convergence_extended.png  the same over the whole run for the points continued for longer
+                       (RUNS/extended/, workflow/scripts/extend_point.sh)
     psi6_windows.png   Psi6 against window time for every point of the main series
     peaks.png          g(R) contact peak, outer peak and large-large contacts per large sphere
                        against phi_s for each phi_l (finding 1)
@@ -180,6 +182,28 @@ def large_contacts(dump, step_from, step_to=None, tol=1.02):
             float(np.mean(heights)) if heights else float("nan"))
 
 
+def analyse_extended(runs, series, analyse, window=2.0):
+    """Finished points of the extended series (not Snakemake's): analysed here over their last
+    `window` seconds, as the analyse rule does for the others."""
+    base = os.path.join(runs, series)
+    out = []
+    for name in sorted(os.listdir(base)) if os.path.isdir(base) else []:
+        folder = os.path.join(base, name)
+        try:
+            s = load_json(os.path.join(folder, "summary.json"))
+        except OSError:
+            continue
+        if not s.get("finished") or s["time"] < load_json(os.path.join(folder, "config.json"))["t_end"] - 1e-9:
+            continue  # still running
+        dt = float(s["parameters"]["dt"])
+        if not os.path.exists(os.path.join(folder, "analysis", "summary.json")):
+            subprocess.run([analyse, "--type", "1", "--dt", repr(dt), "--from", str(round((s["time"] - window) / dt)),
+                            "--quiet", "--out", os.path.join(folder, "analysis"),
+                            os.path.join(folder, "dump.lammpstrj")], check=True)
+        out.append(folder)
+    return out
+
+
 def point_record(series, folder, analyse):
     s = load_json(os.path.join(folder, "summary.json"))
     a = load_json(os.path.join(folder, "analysis", "summary.json"))
@@ -242,8 +266,10 @@ def main(argv=None):
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--series", default="ratio3", help="main series (default: ratio3)")
     ap.add_argument("--convention-series", default="convention")
+    ap.add_argument("--extended-series", default="extended",
+                    help="folder of points continued for longer (workflow/scripts/extend_point.sh)")
     ap.add_argument("--window", type=float, default=1.0, help="convergence window length [s]")
-    ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.8"],
+    ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.7", "pl0.55_ps0.8"],
                     help="points of the main series drawn in convergence.png")
     args = ap.parse_args(argv)
     if not os.access(args.analyse, os.X_OK):
@@ -253,17 +279,20 @@ def main(argv=None):
 
     main_pts = points_of(args.runs, args.series)
     conv_pts = points_of(args.runs, args.convention_series)
+    ext_pts = analyse_extended(args.runs, args.extended_series, args.analyse)
     if not main_pts:
         print(f"reproduction: no analysed point under {args.runs}/{args.series}", file=sys.stderr)
         return 2
     records = [point_record(args.series, f, args.analyse) for f in main_pts] + \
-              [point_record(args.convention_series, f, args.analyse) for f in conv_pts]
+              [point_record(args.convention_series, f, args.analyse) for f in conv_pts] + \
+              [point_record(args.extended_series, f, args.analyse) for f in ext_pts]
     records.sort(key=lambda r: (r["series"] != args.series, r["phi_l"], r["phi_s"]))
     write_csv(os.path.join(args.out, "results.csv"), records)
 
     # --- successive windows
     wrows, wfolders = [], {}
-    for series, pts in ((args.series, main_pts), (args.convention_series, conv_pts)):
+    for series, pts in ((args.series, main_pts), (args.convention_series, conv_pts),
+                        (args.extended_series, ext_pts)):
         for folder in pts:
             s = load_json(os.path.join(folder, "summary.json"))
             p = s["parameters"]
@@ -306,6 +335,34 @@ def main(argv=None):
         ax.legend(fontsize=8, frameon=False)
         save(fig, os.path.join(args.out, "convergence.png"))
 
+    # --- the extended points: Psi6 and local order per window over the whole run
+    ext_names = sorted({r["point"] for r in wrows if r["series"] == args.extended_series})
+    if ext_names:
+        fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6))
+        for name, c in zip(ext_names, ("C0", "C3", "C2", "C1")):
+            rows = [r for r in wrows if r["series"] == args.extended_series and r["point"] == name]
+            tm = [(r["t0"] + r["t1"]) / 2 for r in rows]
+            lab = f"({rows[0]['phi_l']:g}, {rows[0]['phi_s']:g})"
+            axes[0].errorbar(tm, [r["psi6"] for r in rows], yerr=[r["psi6_err"] for r in rows], marker="o",
+                             ms=3, capsize=2, color=c, label=lab)
+            axes[1].plot(tm, [r["psi6_local"] for r in rows], "o-", ms=3, color=c, label=lab)
+            last = rows[-1]
+            d = read_csv(os.path.join(wfolders[(args.extended_series, name, last["t0"])], "rdf.csv"))
+            axes[2].plot(d["r_over_d"], d["g"], color=c, lw=1.1, label=f"{lab}, {last['t0']:g}-{last['t1']:g} s")
+            first = rows[0]
+            d = read_csv(os.path.join(wfolders[(args.extended_series, name, first["t0"])], "rdf.csv"))
+            axes[2].plot(d["r_over_d"], d["g"], color=c, lw=0.8, ls="--", alpha=0.7,
+                         label=f"{lab}, {first['t0']:g}-{first['t1']:g} s")
+        axes[0].set_ylabel(r"global $\Psi_6$")
+        axes[1].set_ylabel(r"local $\langle |\psi_{6,i}| \rangle$")
+        for ax in axes[:2]:
+            ax.set_xlabel("window centre [s]")
+            ax.set_ylim(0, None)
+            ax.legend(fontsize=8, frameon=False)
+        rdf_axes(axes[2], "g(R): first and last window")
+        axes[2].set_xlim(0, 8)
+        save(fig, os.path.join(args.out, "convergence_extended.png"))
+
     # --- Psi6 per window, every point of the main series
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
     names = sorted({(r["phi_l"], r["phi_s"], r["point"]) for r in wrows if r["series"] == args.series})
@@ -333,8 +390,9 @@ def main(argv=None):
         for r in rs:
             axes[1].annotate(f"{r['R_outer']:.2f}", (r["phi_s"], r["g_outer"]), fontsize=6,
                              textcoords="offset points", xytext=(2, 3))
-    axes[0].set_ylabel(r"contact peak: max $g$, $0.9 \leq R/d_l \leq 1.2$")
-    axes[1].set_ylabel(r"outer peak: max $g$, $1.2 < R/d_l \leq 2.5$ (label: $R/d_l$)")
+    axes[0].set_ylabel(r"contact peak: max $g$ over $0.9 \leq R/d_l \leq 1.2$")
+    axes[1].set_ylabel(r"outer peak: max $g$ over $1.2 < R/d_l \leq 2.5$")
+    axes[1].set_title(r"labels: position $R/d_l$ of the outer peak", fontsize=9)
     axes[2].set_ylabel("large-large contacts per large sphere")
     for ax in axes:
         ax.set_xlabel(r"$\phi_s$")
