@@ -305,14 +305,14 @@ private:
   };
 
   struct alignas(64) thread_slot {
-    real max_d2 = 0;
+    real max_d2 = 0, sum_d2 = 0;
     std::size_t wall_contacts = 0, pair_contacts = 0;
     worst_overlap worst;
   };
 
   /// What the threads of run() share.
   struct run_shared {
-    real max_d2 = 0;
+    real max_d2 = 0, sum_d2 = 0;
     bool rebuild_now = false;
     std::size_t wall_contacts = 0;
     std::vector<thread_slot> slots;
@@ -341,7 +341,7 @@ private:
         auto v = view();
         const real* __restrict ref = nullptr;
         if constexpr (search_type::tracks_displacement) ref = search_.reference_data();
-        real max_d2 = 0;
+        real max_d2 = 0, sum_d2 = 0;
         team_for_nowait<Par>(n, [&](std::size_t i) {
           if (k > 0) integrator::end_step(v, i, h); // closing half kick of the previous step
           integrator::begin_step(v, i, h, dt);
@@ -349,9 +349,8 @@ private:
             const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1],
                        dz = v.x[3 * i + 2] - ref[3 * i + 2];
             const real d2 = dx * dx + dy * dy + dz * dz;
-            // A NaN sticks (every later comparison with it is false): caught below. One
-            // running max, no floating-point sum carried from sphere to sphere.
-            max_d2 = (d2 > max_d2 || d2 != d2) ? d2 : max_d2;
+            max_d2 = d2 > max_d2 ? d2 : max_d2;
+            sum_d2 += d2; // a NaN anywhere poisons the sum: caught below
           }
           const real mi = v.m[i];
           v.f[3 * i] = mi * g[0];
@@ -360,16 +359,20 @@ private:
           if constexpr (has_friction) v.t[3 * i] = v.t[3 * i + 1] = v.t[3 * i + 2] = 0;
         });
         slot.max_d2 = max_d2; // published, then one barrier
+        slot.sum_d2 = sum_d2;
         team_barrier<Par>();
       }
       team_single<Par>([&] {
         sh.max_d2 = 0;
-        for (const auto& sl : sh.slots) // max is order-free; a NaN sticks
-          sh.max_d2 = (sl.max_d2 > sh.max_d2 || sl.max_d2 != sl.max_d2) ? sl.max_d2 : sh.max_d2;
+        sh.sum_d2 = 0;
+        for (const auto& sl : sh.slots) { // max is order-free; the sum only carries NaN
+          sh.max_d2 = std::max(sh.max_d2, sl.max_d2);
+          sh.sum_d2 += sl.sum_d2;
+        }
         lap(sh, profile_.integrate);
         try {
           ++n_;
-          sh.rebuild_now = search_.needs_rebuild(p_, sh.max_d2) || !(sh.max_d2 == sh.max_d2);
+          sh.rebuild_now = search_.needs_rebuild(p_, sh.max_d2) || !(sh.sum_d2 == sh.sum_d2);
           if (sh.rebuild_now) {
             if constexpr (parallel_search) rebuild_begin();
             else rebuild();
@@ -604,27 +607,21 @@ private:
     const index_t* __restrict offset = list_.offset.data();
     auto& buf = contact_buf_[tid];
     buf.clear();
-    // Local copies: the box lengths and the flag array stay in registers across the loop
-    // (through members, every store in the rare branches would force them to be reloaded).
-    const auto box = boundary_;
-    std::uint8_t* __restrict touch = nullptr;
-    if constexpr (has_friction) touch = pair_touch_.data();
     team_for<Par>(n, [&](std::size_t i) {
       const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
       const index_t end = offset[i + 1];
       for (index_t k = offset[i]; k < end; ++k) {
         const index_t j = partner[k];
-        real dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
-        box.minimum_image(dx, dy, dz);
-        const real r2 = dx * dx + dy * dy + dz * dz;
+        vec3 d(xi - x[3 * j], yi - x[3 * j + 1], zi - x[3 * j + 2]);
+        boundary_.minimum_image(d);
+        const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const real rs = ri + r[j];
         if (r2 < rs * rs) [[unlikely]] {
-          const vec3 d(dx, dy, dz);
           buf.push_back(evaluate_pair(static_cast<index_t>(i), j, k, d, r2));
         } else if constexpr (has_friction) {
-          if (touch[k]) [[unlikely]] { // the contact opened: forget its history
+          if (pair_touch_[k]) [[unlikely]] { // the contact opened: forget its history
             pair_hist_[k].setZero();
-            touch[k] = 0;
+            pair_touch_[k] = 0;
           }
         }
       }

@@ -21,12 +21,6 @@ struct periodic {
     if constexpr (is_periodic(1)) image_axis(d[1], length[1]);
     if constexpr (is_periodic(2)) image_axis(d[2], length[2]);
   }
-  /// The same on three scalars (hot loops keep the separation in registers).
-  void minimum_image(real& dx, real& dy, real& dz) const {
-    if constexpr (is_periodic(0)) image_axis(dx, length[0]);
-    if constexpr (is_periodic(1)) image_axis(dy, length[1]);
-    if constexpr (is_periodic(2)) image_axis(dz, length[2]);
-  }
   static void image_axis(real& d, real L) {
     // Between list rebuilds a separation is at most one box length off: one test, rarely
     // taken; the loop keeps it exact for any drift (all_pairs never rewraps).

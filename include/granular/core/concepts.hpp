@@ -59,10 +59,9 @@ concept WallSet = requires { { W::count } -> std::convertible_to<std::size_t>; }
 
 /// Boundary conditions: minimum image of a separation and wrapping of a position.
 template <class B>
-concept Boundary = requires(const B& b, vec3& d, real& dx) {
+concept Boundary = requires(const B& b, vec3& d) {
   { B::periodic_mask } -> std::convertible_to<unsigned>;
   b.minimum_image(d);
-  b.minimum_image(dx, dx, dx); // on three scalars, for the pair loop
   b.wrap(d);
 };
 
