@@ -11,7 +11,8 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
     windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
                        (structure_analysis --from/--to over the same dump; convergence evidence)
     convergence.png    g(R) per window and Psi6 against window for the points of --converge
-    convergence_extended.png  the same over the whole run for the points continued for longer
+    convergence_extended.png  the same over the whole run for the points continued for longer;
+    sk_extended.png    their S(k) maps at 3-5 s and at the end
                        (RUNS/extended/, workflow/scripts/extend_point.sh)
     psi6_windows.png   Psi6 against window time for every point of the main series
     peaks.png          g(R) contact peak, outer peak and large-large contacts per large sphere
@@ -44,7 +45,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_structure import draw_snapshot, read_csv  # noqa: E402
+from plot_structure import draw_sk, draw_snapshot, read_csv  # noqa: E402
 from plot_structure import LARGE_COLOUR, SMALL_COLOUR  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
@@ -362,6 +363,14 @@ def main(argv=None):
         rdf_axes(axes[2], "g(R): first and last window")
         axes[2].set_xlim(0, 8)
         save(fig, os.path.join(args.out, "convergence_extended.png"))
+        # S(k) of their last 2 s next to the same point's 3-5 s
+        fig, axes = plt.subplots(1, 2 * len(ext_names), figsize=(4.2 * 2 * len(ext_names), 3.6), squeeze=False)
+        for k, name in enumerate(ext_names):
+            for m, (series, when) in enumerate(((args.series, "3-5 s"), (args.extended_series, "10-12 s"))):
+                im = draw_sk(axes[0][2 * k + m], os.path.join(args.runs, series, name, "analysis"),
+                             f"{name}, {when}", k_lim=8)
+                fig.colorbar(im, ax=axes[0][2 * k + m], shrink=0.8)
+        save(fig, os.path.join(args.out, "sk_extended.png"))
 
     # --- Psi6 per window, every point of the main series
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
