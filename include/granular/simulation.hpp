@@ -298,12 +298,13 @@ private:
     }
   }
 
-  /// One thread's partial results of a pass, on its own cache line (no critical sections).
+  /// The deepest pair overlap of a pass, relative to the smaller radius (the sentinel's input).
   struct worst_overlap {
     real ratio = 0, delta = 0, radius = 0;
     index_t i = 0, j = 0;
   };
 
+  /// One thread's partial results of a pass, on its own cache line (no critical sections).
   struct alignas(64) thread_slot {
     real max_d2 = 0, sum_d2 = 0;
     std::size_t wall_contacts = 0, pair_contacts = 0;
@@ -314,7 +315,6 @@ private:
   struct run_shared {
     real max_d2 = 0, sum_d2 = 0;
     bool rebuild_now = false;
-    std::size_t wall_contacts = 0;
     std::vector<thread_slot> slots;
     std::exception_ptr error;
     std::size_t error_rank = static_cast<std::size_t>(-1);
@@ -578,16 +578,8 @@ private:
     return {i, j, sphere_contact<law>(p_, i, j, d, r2, pair_params_(p_.species[i], p_.species[j]), h, s_.dt)};
   }
 
-  /// Count a contact and track the deepest overlap (sentinel).
-  void note(const contact_record& r) {
-    ++contacts_;
-    const real r_min = std::min(p_.radius[r.i], p_.radius[r.j]);
-    if (r.c.delta > worst_.ratio * r_min) worst_ = {r.c.delta / r_min, r.c.delta, r_min, r.i, r.j};
-  }
-
   void apply(const contact_record& r) {
     const auto& c = r.c;
-    note(r);
     p_.force[r.i] += c.force_i;
     p_.force[r.j] -= c.force_i;
     if constexpr (has_friction) {
@@ -643,24 +635,22 @@ private:
           }
         }
     }
-    if constexpr (Par) {
-      // This thread's count and worst overlap, in its buffer's (list) order; the team combines
-      // the slots in thread order after the next barrier (pair_verdict), so no barrier here.
-      std::size_t count = 0;
-      worst_overlap worst;
-      for (const auto& c : buf) {
-        ++count;
-        const real r_min = std::min(r[c.i], r[c.j]);
-        if (c.c.delta > worst.ratio * r_min) worst = {c.c.delta / r_min, c.c.delta, r_min, c.i, c.j};
-      }
-      slot.pair_contacts = count;
-      slot.worst = worst;
-    } else {
-      contacts_ = 0;
-      worst_ = {};
-      for (const auto& c : buf) apply(c);
-      pair_contacts_ = contacts_;
-      if (worst_.ratio > s_.overlap_limit) sh.error = overlap_error(worst_);
+    // This thread's contact count and deepest overlap, in its buffer's (list) order. Serially
+    // the contacts are applied here and judged at once; on a team, the slots are combined in
+    // thread order after the next barrier (team_fault), so no barrier here.
+    std::size_t count = 0;
+    worst_overlap worst;
+    for (const auto& c : buf) {
+      ++count;
+      const real r_min = std::min(r[c.i], r[c.j]);
+      if (c.c.delta > worst.ratio * r_min) worst = {c.c.delta / r_min, c.c.delta, r_min, c.i, c.j};
+      if constexpr (!Par) apply(c);
+    }
+    slot.pair_contacts = count;
+    slot.worst = worst;
+    if constexpr (!Par) {
+      pair_contacts_ = count;
+      if (worst.ratio > s_.overlap_limit) sh.error = overlap_error(worst);
     }
   }
 
@@ -794,8 +784,7 @@ private:
   // a restart (a flag only decides whether a zero history is written again: no numerical effect).
   std::vector<std::uint8_t> pair_touch_, wall_touch_;
   std::array<std::vector<history_type>, wall_count> wall_hist_;
-  std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0, contacts_ = 0;
-  worst_overlap worst_;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0, builds_ = 0;
   phase_profile profile_;
   // Per-thread buffers of run(): contacts found, neighbour rows searched, first row searched.
   std::vector<std::vector<contact_record>> contact_buf_;
