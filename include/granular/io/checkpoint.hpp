@@ -56,6 +56,8 @@ public:
     put(static_cast<std::uint64_t>(s.size()));
     bytes(s.data(), s.size());
   }
+  /// Raw bytes, no size prefix (an in-memory archive copied whole).
+  void put_raw(const void* p, std::size_t n) { bytes(p, n); }
 
   void commit() {
     const std::uint64_t n = size_;
@@ -135,6 +137,9 @@ public:
     s.resize(n);
     bytes(s.data(), n);
   }
+  /// Raw bytes, no size prefix.
+  void get_raw(void* p, std::size_t n) { bytes(p, n); }
+  std::uint64_t remaining() const { return size_ - pos_; }
   bool done() const { return pos_ == size_; }
 
 private:
@@ -154,19 +159,15 @@ private:
 inline void write_checkpoint_file(const std::string& path, const binary_writer& payload) {
   checkpoint_writer w(path);
   const auto& b = payload.bytes();
-  for (unsigned char c : b) w.put(c);
+  w.put_raw(b.data(), b.size());
   w.commit();
 }
 
 /// Read a whole checkpoint into memory (tests, small states).
 inline binary_reader read_checkpoint_file(const std::string& path) {
   checkpoint_reader r(path);
-  std::vector<unsigned char> all;
-  unsigned char c;
-  while (!r.done()) {
-    r.get(c);
-    all.push_back(c);
-  }
+  std::vector<unsigned char> all(static_cast<std::size_t>(r.remaining()));
+  r.get_raw(all.data(), all.size());
   return binary_reader(std::move(all));
 }
 
