@@ -39,6 +39,7 @@
 #include <granular/integrate/odeint_adapter.hpp>
 #include <granular/neighbor/all_pairs.hpp>
 #include <granular/neighbor/verlet_list.hpp>
+#include <granular/observe/hertz_energy.hpp>
 #include <granular/scene.hpp>
 #include <granular/simulation.hpp>
 #include <granular/walls/flat_walls.hpp>
@@ -266,22 +267,7 @@ gas_outcome elastic_gas(real E_factor, real dt, real t_end, unsigned seed, std::
   rs.dt = dt;
   rs.gravity.setZero();
   simulation<scene<law, no_walls, periodic_xyz, verlet_list>> sim(p, table, {}, {}, box, verlet_list(1e-4), rs);
-  auto energy = [&] {
-    const auto& q = sim.particles();
-    double e = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) e += 0.5 * q.mass[i] * q.velocity[i].squaredNorm();
-    for (std::size_t i = 0; i < q.size(); ++i)
-      for (std::size_t j = i + 1; j < q.size(); ++j) {
-        vec3 dd = q.position[i] - q.position[j];
-        box.minimum_image(dd);
-        const real delta = q.radius[i] + q.radius[j] - dd.norm();
-        if (delta > 0) {
-          const real R = q.radius[i] * q.radius[j] / (q.radius[i] + q.radius[j]);
-          e += 0.4 * prm.normal.kn * std::sqrt(R) * std::pow(delta, 2.5);
-        }
-      }
-    return e;
-  };
+  auto energy = [&] { return hertz_gas_energy(sim.particles(), box, prm.normal.kn); };
   gas_outcome out;
   out.n = n_spheres;
   const double e0 = energy();

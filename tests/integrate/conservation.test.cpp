@@ -16,6 +16,7 @@
 #include <granular/contact/laws.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/neighbor/verlet_list.hpp>
+#include <granular/observe/hertz_energy.hpp>
 #include <granular/scene.hpp>
 #include <granular/simulation.hpp>
 
@@ -176,23 +177,7 @@ energy_run elastic_gas(real dt, std::int64_t steps, std::int64_t stride) {
   const pair_table<law::params> table(1, [&](std::size_t, std::size_t) { return prm; });
   simulation<scene<law, no_walls, periodic_xyz, verlet_list>> sim(p0, table, {}, {}, box, verlet_list(1e-4),
                                                                    no_gravity(dt));
-  auto energy = [&] {
-    const auto& p = sim.particles();
-    real e = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
-    // Hertz potential: F = kn sqrt(R) delta^(3/2) -> U = (2/5) kn sqrt(R) delta^(5/2).
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (std::size_t j = i + 1; j < p.size(); ++j) {
-        vec3 d = p.position[i] - p.position[j];
-        box.minimum_image(d);
-        const real delta = p.radius[i] + p.radius[j] - d.norm();
-        if (delta > 0) {
-          const real R = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-          e += 0.4 * prm.normal.kn * std::sqrt(R) * std::pow(delta, 2.5);
-        }
-      }
-    return e;
-  };
+  auto energy = [&] { return hertz_gas_energy(sim.particles(), box, prm.normal.kn); };
   energy_run out;
   const real e0 = energy();
   real last = e0, sum = 0;
