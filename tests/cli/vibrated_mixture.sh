@@ -5,10 +5,7 @@ set -u
 V="$1/examples/vibrated_mixture/vibrated_mixture"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/../checks.sh"
 PY=/usr/bin/python3
 SHORT=(--t-end 0.006 --t-sample 0.002 --sample-every 1000 --checkpoint-every 3000)
 
@@ -114,5 +111,4 @@ check "$PY -c \"import json; s=json.load(open('$T/cfg/summary.json')); assert s[
 check "grep -q -- '--dt auto: dt = ' '$T/auto.err' && $PY -c \"import json; p=json.load(open('$T/auto/summary.json'))['parameters']; assert p['dt_auto'] and 1e-7 < p['dt'] < 1e-6 and 'steps' in p['dt_reason']\"" "--dt auto"
 refuse bad_dt "dt .1e-7x. is neither a number nor .auto." --dt 1e-7x
 
-echo "$passes passed, $fails failed"
-[ $fails -eq 0 ]
+finish

@@ -5,6 +5,8 @@
 #include <granular/granular.hpp>
 #include <granular/setup/slab_packing.hpp>
 
+#include <string>
+
 using namespace granular;
 
 namespace {
@@ -18,6 +20,22 @@ simulation<sc> make(int threads, const particle_store<true>& p) {
   return simulation<sc>(p, material_pair_table<hertz_mindlin>(m, convention::lammps_2021),
                         material_wall_table<hertz_mindlin>(m, m[0], convention::lammps_2021),
                         make_slab(3.5e-3, sinusoidal_motion::paper(0.31e-3, 890)), box, verlet_list(2e-4), rs);
+}
+
+/// The fault that stops 200 steps from p on `threads` threads (kind -1: none was raised).
+struct fault_seen {
+  std::int64_t particle = -1, step = -1;
+  int kind = -1;
+  std::string what;
+};
+fault_seen fault_of(int threads, const particle_store<true>& p) {
+  auto s = make(threads, p);
+  try {
+    s.run(200);
+  } catch (const simulation_error& e) {
+    return {e.particle, e.step, static_cast<int>(e.kind), e.what()};
+  }
+  return {};
 }
 } // namespace
 
@@ -50,19 +68,10 @@ TEST_CASE("a fault found by several threads names the same sphere as the serial 
     p.position[i].z() = 0.6e-3;
     p.velocity[i] = vec3(0, 0, -400);
   }
-  std::int64_t particle[2] = {-1, -1}, step[2] = {-1, -1};
-  for (int t : {1, 2}) {
-    auto s = make(t, p);
-    try {
-      s.run(200);
-    } catch (const simulation_error& e) {
-      particle[t - 1] = e.particle;
-      step[t - 1] = e.step;
-    }
-  }
-  CHECK(particle[0] == 40); // the lowest index among simultaneous faults
-  CHECK(particle[1] == particle[0]);
-  CHECK(step[1] == step[0]);
+  const fault_seen one = fault_of(1, p), two = fault_of(2, p);
+  CHECK(one.particle == 40); // the lowest index among simultaneous faults
+  CHECK(two.particle == one.particle);
+  CHECK(two.step == one.step);
 }
 
 TEST_CASE("a pair overlap fault seen by several threads is the serial loop's fault", "[integrate][threads][sentinel]") {
@@ -79,27 +88,15 @@ TEST_CASE("a pair overlap fault seen by several threads is the serial loop's fau
   }
   p.position[30].z() = 0.6e-3;
   p.velocity[30] = vec3(0, 0, -300);
-  std::int64_t particle[3] = {-1, -1, -1}, step[3] = {-1, -1, -1};
-  std::string what[3];
-  int kind[3] = {-1, -1, -1};
-  for (int t : {1, 2, 3}) {
-    auto s = make(t, p);
-    try {
-      s.run(200);
-    } catch (const simulation_error& e) {
-      particle[t - 1] = e.particle;
-      step[t - 1] = e.step;
-      what[t - 1] = e.what();
-      kind[t - 1] = static_cast<int>(e.kind);
-    }
-  }
-  CHECK(kind[0] == static_cast<int>(fault::overlap));
-  CHECK(what[0].find("with sphere") != std::string::npos);
-  for (int t : {1, 2}) {
-    INFO("threads = " << t + 1);
-    CHECK(particle[t] == particle[0]);
-    CHECK(step[t] == step[0]);
-    CHECK(what[t] == what[0]);
-    CHECK(kind[t] == kind[0]);
+  const fault_seen one = fault_of(1, p);
+  CHECK(one.kind == static_cast<int>(fault::overlap));
+  CHECK(one.what.find("with sphere") != std::string::npos);
+  for (int t : {2, 3}) {
+    INFO("threads = " << t);
+    const fault_seen f = fault_of(t, p);
+    CHECK(f.particle == one.particle);
+    CHECK(f.step == one.step);
+    CHECK(f.what == one.what);
+    CHECK(f.kind == one.kind);
   }
 }

@@ -10,10 +10,7 @@ SRC=$(cd "$2" && pwd)
 V="$BUILD/examples/vibrated_mixture/vibrated_mixture"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/../checks.sh"
 if ! command -v snakemake >/dev/null; then
   echo "FAIL: snakemake is not installed (Debian: apt-get install snakemake)"; echo "0 passed, 1 failed"; exit 1
 fi
@@ -22,12 +19,7 @@ for prog in "$V" "$BUILD/examples/structure_analysis/structure_analysis"; do
 done
 
 mkdir -p "$T/series"
-cat > "$T/series/toy2.yaml" <<'EOF'
-description: "two toy points"
-points:
-  - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.001}
-  - {phi_large: 0.55, phi_small: 0.6, d_small: 0.001}
-EOF
+cp "$SRC/tests/workflow/toy2.yaml" "$T/series/toy2.yaml"
 POINTS=(pl0.2_ps0.8 pl0.55_ps0.6)
 # sm WORKDIR TARGET [snakemake options...]: the workflow on the toy series, its runs under
 # WORKDIR/runs; SM_EXTRA: one more --config entry.
@@ -146,5 +138,4 @@ for p in "${POINTS[@]}"; do
 done
 unset SM_EXTRA
 
-echo "$passes passed, $fails failed"
-[ $fails -eq 0 ]
+finish

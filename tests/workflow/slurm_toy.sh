@@ -12,10 +12,7 @@ BUILD=$(cd "$1" && pwd)
 SRC=$(cd "$2" && pwd)
 T=$(mktemp -d)
 chmod 755 "$T"
-fails=0; passes=0
-ok() { passes=$((passes + 1)); }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/../checks.sh"
 stop_daemons() {
   if [ -n "${SLURM_CONF:-}" ] && [ -s "$T/slurmctld.pid" ]; then scancel --quiet --full --partition toy 2>/dev/null; fi
   local f pid
@@ -106,12 +103,7 @@ check "[ '$out' = '$(hostname)' ]" "srun ran on '$out', not here"
 
 # ---------------------------------------------------------------- the toy sweep: local and on Slurm
 mkdir -p "$T/series"
-cat > "$T/series/toy2.yaml" <<'EOF'
-description: "two toy points"
-points:
-  - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.001}
-  - {phi_large: 0.55, phi_small: 0.6, d_small: 0.001}
-EOF
+cp "$SRC/tests/workflow/toy2.yaml" "$T/series/toy2.yaml"
 POINTS=(pl0.2_ps0.8 pl0.55_ps0.6)
 sm() { # WORKDIR [snakemake options...]; at most 150 s
   local work="$1"; shift
@@ -181,5 +173,4 @@ check "cmp -s '$T/ref/dump.lammpstrj' '$d/dump.lammpstrj' && cmp -s '$T/ref/seri
 
 check "[ -z \"\$(squeue -h 2>/dev/null)\" ]" "jobs left in the queue: $(squeue -h 2>&1)"
 
-echo "$passes passed, $fails failed"
-[ $fails -eq 0 ]
+finish
