@@ -172,7 +172,13 @@ def load_runs(runs_dir):
 # ----------------------------------------------------------------------------- panels
 def draw_snapshot(ax, dump, frame=-1, title=None):
     fr = read_last_dump_frame(dump, frame)
-    x, y, diam, is_large, (xlo, xhi, ylo, yhi) = dump_discs(fr)
+    x, y, diam, is_large, box = dump_discs(fr)
+    draw_discs(ax, x, y, diam, is_large, box, title if title is not None else f"timestep {fr['timestep']}")
+
+
+def draw_discs(ax, x, y, diam, is_large, box, title):
+    """Discs to scale in the periodic box (xlo, xhi, ylo, yhi): large yellow over small purple."""
+    xlo, xhi, ylo, yhi = box
     # periodic copies of discs that cross the box edges, so the picture is seamless
     lx, ly = xhi - xlo, yhi - ylo
     xs, ys, ds, ls = [x], [y], [diam], [is_large]
@@ -196,7 +202,7 @@ def draw_snapshot(ax, dump, frame=-1, title=None):
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title(title if title is not None else f"timestep {fr['timestep']}", fontsize=9)
+    ax.set_title(title, fontsize=9)
 
 
 def draw_rdf(ax, curves, title=None):

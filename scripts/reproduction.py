@@ -45,9 +45,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_structure import draw_sk, draw_snapshot, read_csv  # noqa: E402
-from plot_structure import LARGE_COLOUR, SMALL_COLOUR  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
+from plot_structure import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
 
 
 def load_json(path):
@@ -118,18 +116,7 @@ def draw_data_file(ax, path, title):
     a = np.array(atoms)
     diam, x, y = a[:, 2], a[:, 4], a[:, 5]
     large = diam > 0.5 * (diam.min() + diam.max())
-    for sel, colour, z in ((~large, SMALL_COLOUR, 1), (large, LARGE_COLOUR, 2)):
-        if sel.any():
-            ax.add_collection(EllipseCollection(diam[sel], diam[sel], np.zeros(sel.sum()), units="xy",
-                                                offsets=np.column_stack([x[sel], y[sel]]),
-                                                offset_transform=ax.transData, facecolors=colour,
-                                                edgecolors="none", zorder=z))
-    ax.set_xlim(*box["xlo"])
-    ax.set_ylim(*box["ylo"])
-    ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_title(title, fontsize=9)
+    draw_discs(ax, x, y, diam, large, (*box["xlo"], *box["ylo"]), title)
 
 
 def large_contacts(dump, step_from, step_to=None, tol=1.02):
@@ -211,10 +198,10 @@ def point_record(series, folder, analyse):
     p = s["parameters"]
     dt = float(p["dt"])
     t_from = a["timesteps"]["first"] * dt
-    # the same frames again with this structure_analysis (it may report more, e.g. psi6_local)
-    final = load_json(os.path.join(window_analysis(folder, analyse, dt, t_from, float(s["time"]), last=True),
-                                   "summary.json"))
-    local = final.get("psi6_local", {})
+    local = a.get("psi6_local")
+    if local is None:  # analysed by an older structure_analysis: the same frames again with this one
+        local = load_json(os.path.join(window_analysis(folder, analyse, dt, t_from, float(s["time"]), last=True),
+                                       "summary.json")).get("psi6_local", {})
     rec = {"series": series, "point": os.path.basename(folder), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
            "d_s": p["d_small"], "convention": s["convention"], "N_l": s["particles"]["large"],
            "N_s": s["particles"]["small"], "dt": dt, "t_end": s["time"], "steps": s["steps"],
