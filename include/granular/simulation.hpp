@@ -27,6 +27,7 @@
 #include <granular/core/work_sharing.hpp>
 #include <granular/integrate/free_flight_schedule.hpp>
 #include <granular/integrate/free_flight_sequencer.hpp>
+#include <granular/neighbor/local_verlet_rows.hpp>
 #include <granular/neighbor/neighbor_list.hpp>
 #include <granular/scene.hpp>
 #include <granular/walls/wall_pass.hpp>
@@ -136,6 +137,8 @@ public:
   const boundary_type& boundary() const { return boundary_; }
   const walls_type& walls() const { return walls_; }
   const search_type& search() const { return list_.search(); }
+  /// The step path's neighbour list (with skip_free_flight it is the list at the start: the
+  /// skip path keeps its own rows, refreshed per sphere).
   const pair_list& pairs() const { return list_.pairs(); }
   const pair_table<params_type>& pair_parameters() const { return pair_params_; }
   const std::vector<params_type>& wall_parameters() const { return wall_params_; }
@@ -164,7 +167,10 @@ public:
     list_.save(a);
     wall_pass_.save(a);
     a.put(std::uint8_t{s_.skip_free_flight});
-    if (s_.skip_free_flight) ff_.save(a);
+    if (s_.skip_free_flight) {
+      ff_.save(a);
+      rows_.save(a);
+    }
   }
 
   /// Read a state written by save() (same scene type and particle count).
@@ -184,12 +190,17 @@ public:
     if (skipping != std::uint8_t{s_.skip_free_flight})
       throw invalid_parameter(std::string("checkpoint was written ") + (skipping ? "with" : "without") +
                               " free-flight skipping, the simulation runs " + (s_.skip_free_flight ? "with" : "without"));
-    if (skipping) ff_.load(a);
-    reverse_ = pair_list{};
+    if (skipping) {
+      ff_.load(a);
+      rows_.load(a);
+      touched_at_.assign(ff_.size(), -1);
+    }
   }
 
   /// Bytes held by the simulation's own arrays (particles, lists, histories, grids).
-  std::size_t memory_bytes() const { return p_.memory_bytes() + list_.memory_bytes() + wall_pass_.memory_bytes(); }
+  std::size_t memory_bytes() const {
+    return p_.memory_bytes() + list_.memory_bytes() + wall_pass_.memory_bytes() + rows_.memory_bytes();
+  }
 
 private:
   template <class>
@@ -402,11 +413,13 @@ private:
   thread_slots<step_slot> slots_;
   bool rebuild_now_ = false;
   numeric_fault fault_;
-  // Free-flight skipping only: sleep states and events, contact flags of the step, the list's
-  // rows of partners j < i.
+  // Free-flight skipping only: sleep states and events, the rows refreshed per sphere (they
+  // replace list_), the step of each pair's and sphere's last check or contact, scratch.
   free_flight_schedule ff_;
-  std::vector<std::uint8_t> touched_;
-  pair_list reverse_;
+  local_verlet_rows<history_type> rows_;
+  std::vector<std::int64_t> pair_seen_, touched_at_;
+  std::vector<index_t> refresh_due_;
+  std::vector<std::pair<index_t, std::int64_t>> ff_pending_;
 };
 
 } // namespace granular

@@ -4,7 +4,9 @@
 // deterministic. A sleeping sphere is not integrated: its state at any step is its flight
 // (integrate/free_flight.hpp), which is what velocity Verlet gives under gravity alone, to
 // rounding. An event carries the sphere's sleep count: one whose sphere woke meanwhile is stale
-// and dropped when it comes up.
+// and dropped when it comes up. The awake spheres are also held as a list, in the order they
+// woke (a woken sphere goes last, a sleeper's place is taken by the last): the passes of a step
+// walk it, so their cost follows the awake spheres, not all of them.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -14,41 +16,49 @@
 
 namespace granular {
 
-/// Why a sleeper must wake at a step (the order of simultaneous events).
-enum class wake_reason : std::uint8_t { pair = 0, wall = 1, skin = 2, horizon = 3 };
+/// Why a sleeper is due at a step (the order of simultaneous events): a pair or wall contact
+/// wakes it; a skin exit refreshes its row, and it sleeps on.
+enum class wake_reason : std::uint8_t { pair = 0, wall = 1, skin = 2 };
 
 struct wake_event {
   std::int64_t step;
   wake_reason kind;
   index_t sphere;
   std::uint32_t sleep_count;
-  /// Heap order: the earliest (step, kind, sphere) on top.
+  /// The order of the events of one step: by kind, then sphere.
   friend bool operator<(const wake_event& a, const wake_event& b) {
-    if (a.step != b.step) return a.step > b.step;
-    if (a.kind != b.kind) return a.kind > b.kind;
-    return a.sphere > b.sphere;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.sphere < b.sphere;
   }
 };
 
 /// What the schedule counts (summary.json's free_flight block).
 struct free_flight_counters {
   std::uint64_t sphere_steps = 0, awake_sphere_steps = 0, events = 0, wakes_by_contact = 0;
+  std::uint64_t row_refreshes = 0; ///< rows refreshed one sphere at a time (awake or asleep)
   std::uint64_t audit_steps = 0, audit_missed = 0; ///< audit: sleepers found overlapping or out of their skin
 };
 
 class free_flight_schedule {
 public:
+  /// Steps the wheel spans: every event lies less than this far ahead of the step firing.
+  static constexpr std::int64_t wheel_size = 65536;
+
   void resize(std::size_t n) {
     awake_.assign(n, 1);
+    awake_list_.resize(n);
+    place_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) awake_list_[i] = place_[i] = static_cast<index_t>(i);
     quiet_.assign(n, 0);
     sleeps_.assign(n, 0);
     flight_.assign(n, free_flight{});
     wall_due_.assign(n, 0);
     retry_.assign(n, 0);
-    heap_.clear();
+    for (auto& b : wheel_) b.clear();
   }
   bool awake(std::size_t i) const { return awake_[i] != 0; }
-  const std::uint8_t* awake_flags() const { return awake_.data(); }
+  /// The awake spheres, in the order they woke (grows while a pass wakes sleepers).
+  const std::vector<index_t>& awake_list() const { return awake_list_; }
   const free_flight& flight(std::size_t i) const { return flight_[i]; }
   std::size_t size() const { return awake_.size(); }
 
@@ -58,55 +68,71 @@ public:
   /// Sphere i sleeps on flight f; its wall contact is predicted at step `wall_due`.
   void sleep(std::size_t i, const free_flight& f, std::int64_t wall_due) {
     awake_[i] = 0;
+    const index_t last = awake_list_.back();
+    awake_list_[place_[i]] = last;
+    place_[last] = place_[i];
+    awake_list_.pop_back();
     ++sleeps_[i];
     flight_[i] = f;
     wall_due_[i] = wall_due;
   }
   std::int64_t wall_due(std::size_t i) const { return wall_due_[i]; }
-  /// A list rebuild moved sleeper i by a whole box (wrap): its flight moves with it.
+  void set_wall_due(std::size_t i, std::int64_t step) { wall_due_[i] = step; }
+  /// A refresh wrapped sleeper i by a whole box: its flight moves with it.
   void shift(std::size_t i, const vec3& by) { flight_[i].x0 += by; }
   /// A try to sleep failed on a contact predicted at `step`: the next try waits for it.
   void retry_at(std::size_t i, std::int64_t step) { retry_[i] = step; }
   bool may_try(std::size_t i, std::int64_t step) const { return step >= retry_[i]; }
-  /// Drops every event: a rebuild schedules the sleepers' events afresh (new skins, new pairs).
-  void clear_events() {
-    heap_.clear();
-    for (auto& c : sleeps_) ++c;
-  }
-  /// Wakes sphere i; its count of quiet steps restarts unless `keep_quiet` (a wake by a list
-  /// rebuild, which is no contact).
-  void wake(std::size_t i, bool keep_quiet = false) {
+  /// Wakes sleeper i (it goes last in the awake list); its count of quiet steps restarts.
+  void wake(std::size_t i) {
     awake_[i] = 1;
-    if (!keep_quiet) quiet_[i] = 0;
+    quiet_[i] = 0;
+    place_[i] = static_cast<index_t>(awake_list_.size());
+    awake_list_.push_back(static_cast<index_t>(i));
   }
+  /// An event at `step`, which must lie within the horizon the wheel was made for; a step
+  /// already passed is due at once.
   void schedule(std::int64_t step, wake_reason why, index_t i) {
-    heap_.push_back({step, why, i, sleeps_[i]});
-    std::push_heap(heap_.begin(), heap_.end());
+    step = std::max(step, next_);
+    wheel_[static_cast<std::size_t>(step) & (wheel_size - 1)].push_back({step, why, i, sleeps_[i]});
   }
-  /// Pops the events due at or before `step`; calls wake(i) for each live one, in heap order.
+  /// Fires the events of `step` (the steps are fired in order, one call each): calls due(i,
+  /// reason) for each live one, ordered by (kind, sphere). due may schedule more events at
+  /// `step`: they are fired in a further round of the same call.
   template <class F>
-  std::uint64_t fire_due(std::int64_t step, F&& wake_sphere) {
+  std::uint64_t fire_due(std::int64_t step, F&& due) {
+    next_ = step;
+    auto& bucket = wheel_[static_cast<std::size_t>(step) & (wheel_size - 1)];
     std::uint64_t fired = 0;
-    while (!heap_.empty() && heap_.front().step <= step) {
-      std::pop_heap(heap_.begin(), heap_.end());
-      const wake_event e = heap_.back();
-      heap_.pop_back();
-      if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) {
-        wake_sphere(e.sphere);
-        ++fired;
-      }
+    while (!bucket.empty()) {
+      round_.clear();
+      std::swap(round_, bucket);
+      std::sort(round_.begin(), round_.end());
+      for (const wake_event& e : round_)
+        if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) {
+          due(e.sphere, e.kind);
+          ++fired;
+        }
     }
+    next_ = step + 1;
     return fired;
   }
 
   template <class Archive>
   void save(Archive& a) const {
-    a.put(awake_); a.put(quiet_); a.put(sleeps_); a.put(flight_); a.put(wall_due_); a.put(retry_); a.put(heap_);
+    a.put(awake_); a.put(awake_list_); a.put(place_); a.put(quiet_); a.put(sleeps_); a.put(flight_); a.put(wall_due_); a.put(retry_); a.put(next_);
+    std::vector<wake_event> pending;
+    for (const auto& b : wheel_) pending.insert(pending.end(), b.begin(), b.end());
+    a.put(pending);
     a.put(counters);
   }
   template <class Archive>
   void load(Archive& a) {
-    a.get(awake_); a.get(quiet_); a.get(sleeps_); a.get(flight_); a.get(wall_due_); a.get(retry_); a.get(heap_);
+    a.get(awake_); a.get(awake_list_); a.get(place_); a.get(quiet_); a.get(sleeps_); a.get(flight_); a.get(wall_due_); a.get(retry_); a.get(next_);
+    std::vector<wake_event> pending;
+    a.get(pending);
+    for (auto& b : wheel_) b.clear();
+    for (const auto& e : pending) wheel_[static_cast<std::size_t>(e.step) & (wheel_size - 1)].push_back(e);
     a.get(counters);
   }
 
@@ -114,10 +140,15 @@ public:
 
 private:
   std::vector<std::uint8_t> awake_;
+  std::vector<index_t> awake_list_, place_;
   std::vector<std::uint32_t> quiet_, sleeps_;
   std::vector<free_flight> flight_;
   std::vector<std::int64_t> wall_due_, retry_;
-  std::vector<wake_event> heap_;
+  /// Events by step, modulo the wheel (a calendar queue; Brown, Commun. ACM 31, 1220 (1988)):
+  /// pushing is O(1), each step takes its own bucket.
+  std::vector<std::vector<wake_event>> wheel_ = std::vector<std::vector<wake_event>>(wheel_size);
+  std::vector<wake_event> round_;
+  std::int64_t next_ = 0; ///< the step whose events fire next
 };
 
 } // namespace granular

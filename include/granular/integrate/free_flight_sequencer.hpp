@@ -1,20 +1,26 @@
 #pragma once
-// The step with free flight skipped (docs/free-flight.md), one thread. Per step:
-//   1. wake the sleepers whose events are due (predicted pair or wall contact, skin exit,
-//      horizon): their state is set from the flight as velocity Verlet would hold it;
-//   2. sphere pass over the awake spheres (the stepper's hooks, tally, force reset);
-//   3. rebuild decision on the awake spheres' tally; a rebuild wakes every sleeper first;
-//   4. pair pass over the entries with at least one awake sphere, a sleeper's position taken
-//      from its flight; a sleeper found touching wakes at once (a wake may cascade);
-//   5. wall pass over the awake spheres; the verdict of the sentinels;
-//   6. an awake sphere free of contact for two steps falls asleep unless its predicted
-//      contacts (walls, sleeping neighbours) or skin exit are within a step; its earliest
-//      event is scheduled, and a sleeping neighbour's pair event too;
-//   7. with audit on, every sleeper is checked against its neighbours, the walls and its skin.
+// The step with free flight skipped (docs/free-flight.md), one thread. Every pass walks the
+// awake spheres only; a sleeper costs nothing until one of its events comes up. Per step:
+//   1. the events due: a predicted pair or wall contact wakes the sleeper (its state set from
+//      its flight as velocity Verlet would hold it); a predicted skin exit refreshes its row
+//      (neighbor/local_verlet_rows.hpp) and it sleeps on, its events predicted afresh;
+//   2. sphere pass over the awake spheres (the stepper's hooks, force reset); a sphere that
+//      moved skin/2 from its own reference refreshes its row after the pass. There is no
+//      global rebuild;
+//   3. pair pass over the rows of the awake spheres, each pair once, a sleeper's position
+//      taken from its flight; a sleeper found touching wakes at once and its row is checked
+//      in the same pass (a wake may cascade); two sleepers' contact is an event, not checked;
+//   4. wall pass over the awake spheres; the verdict of the sentinels;
+//   5. an awake sphere free of contact for two steps falls asleep unless a contact or its
+//      skin exit is predicted within a step; its wall, skin and sleeping-partner events are
+//      scheduled;
+//   6. with audit on, every sleeper is checked against its row, the walls and its skin, and
+//      every 256 steps the rows against all pairs.
 // Valid only when a free sphere feels nothing but gravity: contact laws with friction (the
 // touch flags say when a contact ended), flat walls, a search with a skin.
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <granular/contact/interaction.hpp>
@@ -22,29 +28,28 @@
 #include <granular/core/work_sharing.hpp>
 #include <granular/integrate/free_flight.hpp>
 #include <granular/integrate/free_flight_schedule.hpp>
-#include <granular/neighbor/neighbor_list.hpp>
-#include <granular/neighbor/pair_list.hpp>
+#include <granular/neighbor/local_verlet_rows.hpp>
 
 namespace granular {
 
 template <class Sim>
 struct free_flight_sequencer {
   static constexpr std::int64_t horizon = 50000; ///< steps a prediction looks ahead
+  static constexpr std::int64_t audit_rows_every = 256;
+  static_assert(horizon + 2 < free_flight_schedule::wheel_size, "every event must fit on the schedule's wheel");
 
   static void run(Sim& s, std::int64_t steps) {
-    if (s.ff_.size() != s.p_.size()) s.ff_.resize(s.p_.size()); // first use: everyone awake
-    if (s.reverse_.offset.size() != s.p_.size() + 1) build_reverse(s);
-    s.touched_.resize(s.p_.size());
+    if (s.ff_.size() != s.p_.size()) start(s);
     for (std::int64_t k = 0; k < steps; ++k) {
       const bool close = k > 0;
-      s.ff_.counters.events += s.ff_.fire_due(s.n_ + 1, [&](index_t i) { wake(s, i, s.n_, close); });
+      s.ff_.counters.events += s.ff_.fire_due(s.n_ + 1, [&](index_t i, wake_reason why) { due(s, i, why, close); });
       sphere_pass(s, close);
       if (!neighbor_phase(s)) break;
       pair_pass(s);
       auto& slot = s.slots_[0];
       if constexpr (Sim::wall_count > 0)
-        slot.walls = s.wall_pass_.run(team<false>{}, s.p_, s.wall_params_, s.wall_pass_.state(s.walls_, s.time()),
-                                      s.wall_settings_, s.n_, s.ff_.awake_flags());
+        slot.walls = s.wall_pass_.run_listed(s.p_, s.wall_params_, s.wall_pass_.state(s.walls_, s.time()), s.wall_settings_,
+                                             s.n_, s.ff_.awake_list());
       if (!s.verdict(team<false>{})) break;
       sleep_phase(s);
       if (s.s_.audit_free_flight) audit(s);
@@ -52,9 +57,33 @@ struct free_flight_sequencer {
     if (!s.fault_) finish(s);
   }
 
+  /// First use: everyone awake, rows from the current (wrapped) positions, the histories of
+  /// the touching pairs taken over from the step path's list.
+  static void start(Sim& s) {
+    const std::size_t n = s.p_.size();
+    s.ff_.resize(n);
+    s.wrap_positions();
+    s.rows_.build(s.p_, s.boundary_, s.list_.search().skin);
+    const auto& l = s.list_.pairs();
+    for (std::size_t i = 0; i < n; ++i)
+      for (index_t k = l.begin(i); k < l.end(i); ++k) {
+        if (!s.list_.touching(k)) continue;
+        const auto id = s.rows_.find(static_cast<index_t>(i), l.partner[k]);
+        if (id < 0) throw std::logic_error("free_flight_sequencer: a touching pair is out of its rows' range");
+        s.rows_.history(static_cast<index_t>(id)) = s.list_.histories()[k];
+        s.rows_.mark_touching(static_cast<index_t>(id));
+      }
+    s.touched_at_.assign(n, -1);
+  }
+
+  static void due(Sim& s, index_t i, wake_reason why, bool close) {
+    if (why == wake_reason::skin) refresh_sleeper(s, i, close);
+    else wake(s, i, s.n_, close);
+  }
+
   /// The sleeper's state at step m as the fused loop holds it after the force reset: x_m and
   /// the velocity before the closing half kick (v_m - h g), or v_m where that kick is done.
-  static void wake(Sim& s, index_t i, std::int64_t m, bool before_closing_kick, bool keep_quiet = false) {
+  static void wake(Sim& s, index_t i, std::int64_t m, bool before_closing_kick) {
     const auto& f = s.ff_.flight(i);
     const real t = s.s_.t0 + static_cast<real>(m) * s.s_.dt;
     s.p_.position[i] = f.position(t, s.s_.gravity);
@@ -62,39 +91,82 @@ struct free_flight_sequencer {
     s.p_.rotation.omega[i] = f.w0;
     s.p_.force[i] = s.p_.mass[i] * s.s_.gravity;
     s.p_.rotation.torque[i].setZero();
-    s.ff_.wake(i, keep_quiet);
+    s.ff_.wake(i);
+  }
+
+  /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
+  /// (wrapped, the flight moved with it), and its events are predicted from the new row.
+  static void refresh_sleeper(Sim& s, index_t i, bool close) {
+    const real t = s.time();
+    const vec3 x = s.ff_.flight(i).position(t, s.s_.gravity);
+    if (!x.allFinite()) return wake(s, i, s.n_, close); // the awake path names the fault
+    vec3 w = x;
+    s.boundary_.wrap(w);
+    s.ff_.shift(i, w - x);
+    const auto& f = s.ff_.flight(i);
+    s.rows_.refresh(s.p_, s.boundary_, i, f.position(t, s.s_.gravity), [](index_t, index_t) {});
+    ++s.ff_.counters.row_refreshes;
+    if (!schedule_sleeper(s, i, f)) wake(s, i, s.n_, close);
+  }
+
+  /// Schedules sleeper i's skin exit, its wall contact when none is pending, and a contact
+  /// with each sleeping partner; false when one of them is due within a step.
+  static bool schedule_sleeper(Sim& s, index_t i, const free_flight& f) {
+    const std::int64_t n = s.n_, last = n + horizon;
+    const std::int64_t skin = skin_exit(s, i, f, last);
+    if (skin <= n + 1) return false;
+    s.ff_.schedule(skin, wake_reason::skin, i);
+    if (s.ff_.wall_due(i) == no_contact_step) {
+      const std::int64_t wall = wall_contact(s, i, f, last);
+      if (wall <= n + 1) return false;
+      if (wall < last) s.ff_.schedule(wall, wake_reason::wall, i);
+      s.ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
+    }
+    for (const index_t k : s.rows_.row(i)) {
+      const index_t j = s.rows_.other(k, i);
+      if (s.ff_.awake(j)) continue;
+      const auto e = pair_contact(s, i, f, j, last);
+      if (e < last) {
+        s.ff_.schedule(e, wake_reason::pair, i);
+        s.ff_.schedule(e, wake_reason::pair, j);
+      }
+    }
+    return true;
   }
 
   static void sphere_pass(Sim& s, bool close) {
     auto v = s.view();
     const real h = 0.5 * s.s_.dt, dt = s.s_.dt;
     const real g[3] = {s.s_.gravity[0], s.s_.gravity[1], s.s_.gravity[2]};
-    const real* __restrict ref = s.list_.reference_data();
-    displacement_tally moved;
-    std::uint64_t awake = 0;
-    for (std::size_t i = 0; i < s.p_.size(); ++i) {
-      if (!s.ff_.awake(i)) continue;
-      ++awake;
+    const real half_skin = 0.5 * s.rows_.skin(), limit = half_skin * half_skin;
+    s.refresh_due_.clear();
+    const auto& awake = s.ff_.awake_list();
+    for (const index_t i : awake) {
       if (close) Sim::integrator::end_step(v, i, h);
       Sim::integrator::begin_step(v, i, h, dt);
-      const real dx = v.x[3 * i] - ref[3 * i], dy = v.x[3 * i + 1] - ref[3 * i + 1], dz = v.x[3 * i + 2] - ref[3 * i + 2];
-      moved.add(dx * dx + dy * dy + dz * dz);
       Sim::reset_force(v, i, g);
+      if (!(s.rows_.displacement2(i, s.p_.position[i]) <= limit)) [[unlikely]] s.refresh_due_.push_back(i); // NaN too
     }
-    s.slots_[0].moved = moved;
     s.ff_.counters.sphere_steps += s.p_.size();
-    s.ff_.counters.awake_sphere_steps += awake;
+    s.ff_.counters.awake_sphere_steps += awake.size();
   }
 
-  /// The clock advances; a rebuild wakes every sleeper at this step (positions from the flights),
-  /// checks and wraps the positions, rebuilds the list and its reverse rows.
+  /// The clock advances; the awake spheres that reached skin/2 refresh their rows (position
+  /// checked and wrapped first); all positions are checked now and then.
   static bool neighbor_phase(Sim& s) {
     s.timer_.lap(s.profile_.integrate);
     ++s.n_;
-    if (s.list_.needs_rebuild(s.p_, s.slots_[0].moved)) {
-      rebuild(s);
-      if (s.fault_) return false;
-    } else if (s.n_ % s.s_.check_interval == 0) {
+    for (const index_t i : s.refresh_due_) {
+      vec3& x = s.p_.position[i];
+      if (!x.allFinite() || !s.p_.velocity[i].allFinite()) {
+        s.fault_ = numeric_fault::not_finite(s.n_, i, x);
+        return false;
+      }
+      s.boundary_.wrap(x);
+      s.rows_.refresh(s.p_, s.boundary_, i, x, [](index_t, index_t) {});
+      ++s.ff_.counters.row_refreshes;
+    }
+    if (s.n_ % s.s_.check_interval == 0) {
       s.fault_ = s.finite_check();
       if (s.fault_) return false;
     }
@@ -102,49 +174,9 @@ struct free_flight_sequencer {
     return true;
   }
 
-  /// A list rebuild: sleepers stay asleep. Their positions are written out for the search,
-  /// wrapped with everyone's (the flight moves by the same whole box), and their events are
-  /// scheduled afresh: the kept wall prediction, a skin exit from the new reference, and a
-  /// contact with each sleeping neighbour of the new list.
-  static void rebuild(Sim& s) {
-    const std::size_t n = s.p_.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (!s.ff_.awake(i)) s.p_.position[i] = s.ff_.flight(i).position(s.time(), s.s_.gravity);
-    s.fault_ = s.finite_check();
-    if (s.fault_) return;
-    for (std::size_t i = 0; i < n; ++i) {
-      const vec3 before = s.p_.position[i];
-      s.boundary_.wrap(s.p_.position[i]);
-      if (!s.ff_.awake(i)) s.ff_.shift(i, s.p_.position[i] - before);
-    }
-    s.list_.rebuild(team<false>{}, s.p_, s.boundary_);
-    build_reverse(s);
-    s.ff_.clear_events();
-    const std::int64_t last = s.n_ + horizon;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.ff_.awake(i)) continue;
-      const auto id = static_cast<index_t>(i);
-      const auto wall = s.ff_.wall_due(i), skin = skin_exit(s, id, s.ff_.flight(i), last);
-      s.ff_.schedule(std::min(wall, skin), wall_reason_or_skin(wall, skin), id);
-      const auto& l = s.list_.pairs();
-      for (index_t k = l.begin(i); k < l.end(i); ++k) {
-        const index_t j = l.partner[k];
-        if (s.ff_.awake(j)) continue;
-        const auto e = pair_contact(s, id, s.ff_.flight(i), j, last);
-        if (e < last) {
-          s.ff_.schedule(e, wake_reason::pair, id);
-          s.ff_.schedule(e, wake_reason::pair, j);
-        }
-      }
-    }
-  }
-  static wake_reason wall_reason_or_skin(std::int64_t wall, std::int64_t skin) {
-    return wall <= skin ? wake_reason::wall : wake_reason::skin;
-  }
   static std::int64_t skin_exit(const Sim& s, index_t i, const free_flight& f, std::int64_t last) {
-    const real* ref = s.list_.reference_data() + 3 * i;
-    return std::min(last, first_skin_exit_step(f, vec3(ref[0], ref[1], ref[2]), 0.5 * s.list_.search().skin, s.s_.gravity,
-                                               s.s_.dt, s.s_.t0, s.n_, last));
+    return std::min(last, first_skin_exit_step(f, s.rows_.reference(i), 0.5 * s.rows_.skin(), s.s_.gravity, s.s_.dt,
+                                               s.s_.t0, s.n_, last));
   }
   static std::int64_t pair_contact(const Sim& s, index_t i, const free_flight& f, index_t j, std::int64_t last) {
     return first_pair_contact_step(f, s.ff_.flight(j), s.p_.radius[i] + s.p_.radius[j], s.s_.gravity, s.s_.dt, s.s_.t0,
@@ -158,124 +190,126 @@ struct free_flight_sequencer {
     return first;
   }
 
-  /// The rows of partners j < i (the half list holds j > i): a sleeper's neighbours both ways.
-  static void build_reverse(Sim& s) {
-    const auto& l = s.list_.pairs();
-    const std::size_t n = s.p_.size();
-    std::vector<index_t> count(n + 1, 0);
-    for (index_t j : l.partner) ++count[j + 1];
-    s.reverse_.offset.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) s.reverse_.offset[i + 1] = s.reverse_.offset[i] + count[i + 1];
-    s.reverse_.partner.resize(l.partner.size());
-    std::vector<index_t> fill(s.reverse_.offset.begin(), s.reverse_.offset.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      for (index_t k = l.begin(i); k < l.end(i); ++k) s.reverse_.partner[fill[l.partner[k]]++] = static_cast<index_t>(i);
-  }
-
   /// Position of sphere i at the current step: its own, or its flight's.
   static vec3 where(const Sim& s, std::size_t i) {
     return s.ff_.awake(i) ? s.p_.position[i] : s.ff_.flight(i).position(s.time(), s.s_.gravity);
   }
 
+  /// Every pair with an awake sphere, once (the step stamp), in the order of the awake list
+  /// and the rows; the awake list grows when a touched sleeper wakes, so its row is checked too.
   static void pair_pass(Sim& s) {
     using pass = typename Sim::pair_pass_type;
-    std::fill(s.touched_.begin(), s.touched_.end(), std::uint8_t{0});
+    auto& rows = s.rows_;
+    if (s.pair_seen_.size() < rows.pool_size()) s.pair_seen_.resize(rows.pool_size(), -1);
+    const std::int64_t n = s.n_;
     pair_tally t;
-    const auto& l = s.list_.pairs();
-    for (std::size_t i = 0; i < s.p_.size(); ++i)
-      for (index_t k = l.begin(i); k < l.end(i); ++k) {
-        const index_t j = l.partner[k];
-        if (!s.ff_.awake(i) && !s.ff_.awake(j)) continue; // two sleepers: their contact is an event
-        vec3 d = where(s, i) - where(s, j);
+    const auto& awake = s.ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size(); ++a) {
+      const index_t i = awake[a];
+      for (const index_t k : rows.row(i)) {
+        if (s.pair_seen_[k] == n) continue;
+        s.pair_seen_[k] = n;
+        const index_t lo = rows.first(k), hi = rows.second(k);
+        vec3 d = (lo == i ? s.p_.position[lo] : where(s, lo)) - (hi == i ? s.p_.position[hi] : where(s, hi));
         s.boundary_.minimum_image(d);
-        const real r2 = d.squaredNorm(), rs = s.p_.radius[i] + s.p_.radius[j];
-        if (r2 < rs * rs) {
-          for (index_t m : {static_cast<index_t>(i), j})
+        const real r2 = d.squaredNorm(), rs = s.p_.radius[lo] + s.p_.radius[hi];
+        if (r2 < rs * rs) [[unlikely]] {
+          for (const index_t m : {lo, hi})
             if (!s.ff_.awake(m)) {
-              wake(s, m, s.n_, true);
+              wake(s, m, n, true);
               ++s.ff_.counters.wakes_by_contact;
             }
-          const auto c = pass::evaluate(s.p_, s.pair_params_, s.list_, static_cast<index_t>(i), j, k, d, r2, s.s_.dt);
+          const auto c = pass::evaluate(s.p_, s.pair_params_, rows, lo, hi, k, d, r2, s.s_.dt);
           pass::apply(s.p_, c);
-          s.touched_[i] = s.touched_[j] = 1;
+          s.touched_at_[lo] = s.touched_at_[hi] = n;
           ++t.contacts;
-          t.worst.add(c.i, c.j, c.c.delta, std::min(s.p_.radius[i], s.p_.radius[j]));
-        } else if (s.list_.touching(k)) {
-          s.list_.forget(k);
+          t.worst.add(c.i, c.j, c.c.delta, std::min(s.p_.radius[lo], s.p_.radius[hi]));
+        } else if (rows.touching(k)) [[unlikely]] {
+          rows.forget(k);
         }
       }
+    }
     s.slots_[0].pairs = t;
     s.timer_.lap(s.profile_.pairs);
   }
 
+  /// Walks the awake list; a sphere that falls asleep leaves its place to the last one, which
+  /// is visited next.
   static void sleep_phase(Sim& s) {
-    for (std::size_t i = 0; i < s.p_.size(); ++i) {
-      if (!s.ff_.awake(i)) continue;
-      const bool contact = s.touched_[i] || (Sim::wall_count > 0 && s.wall_pass_.touching(i));
-      if (s.ff_.quiet_steps(i, contact) >= 2 && s.ff_.may_try(i, s.n_)) try_sleep(s, static_cast<index_t>(i));
+    const auto& awake = s.ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size();) {
+      const index_t i = awake[a];
+      const bool contact = s.touched_at_[i] == s.n_ || (Sim::wall_count > 0 && s.wall_pass_.touching(i));
+      if (s.ff_.quiet_steps(i, contact) >= 2 && s.ff_.may_try(i, s.n_) && try_sleep(s, i)) continue;
+      ++a;
     }
   }
 
   /// Predicts sphere i's contacts and skin exit from its flight; it sleeps unless one is within
-  /// a step (then it tries again at that step). Its earliest event is scheduled, and each
-  /// sleeping neighbour's pair event.
-  static void try_sleep(Sim& s, index_t i) {
+  /// a step (then it tries again at that step). Returns whether it fell asleep.
+  static bool try_sleep(Sim& s, index_t i) {
     const vec3& g = s.s_.gravity;
     const free_flight f{s.p_.position[i], s.p_.velocity[i] + (0.5 * s.s_.dt) * g, s.p_.rotation.omega[i], s.time()};
     const std::int64_t n = s.n_, last = n + horizon;
     const std::int64_t wall = wall_contact(s, i, f, last), skin = skin_exit(s, i, f, last);
     std::int64_t first = std::min(wall, skin);
-    struct pending { index_t j; std::int64_t step; };
-    pending partners[64];
-    std::size_t np = 0;
-    bool overflow = false;
-    for_each_neighbor(s, i, [&](index_t j) {
-      if (s.ff_.awake(j)) return;
+    auto& pending = s.ff_pending_;
+    pending.clear();
+    for (const index_t k : s.rows_.row(i)) {
+      const index_t j = s.rows_.other(k, i);
+      if (s.ff_.awake(j)) continue;
       const auto e = pair_contact(s, i, f, j, last);
       first = std::min(first, e);
-      if (e < last) {
-        if (np < 64) partners[np++] = {j, e};
-        else overflow = true;
-      }
-    });
-    if (first <= n + 1 || overflow) { // about to touch something: stays awake until then
+      if (e < last) pending.emplace_back(j, e);
+    }
+    if (first <= n + 1) { // about to touch something: stays awake until then
       s.ff_.retry_at(i, first);
-      return;
+      return false;
     }
-    s.ff_.sleep(i, f, wall);
-    s.ff_.schedule(std::min(wall, skin), wall_reason_or_skin(wall, skin), i);
-    for (std::size_t k = 0; k < np; ++k) {
-      s.ff_.schedule(partners[k].step, wake_reason::pair, partners[k].j);
-      s.ff_.schedule(partners[k].step, wake_reason::pair, i);
+    s.ff_.sleep(i, f, wall < last ? wall : no_contact_step);
+    if (wall < last) s.ff_.schedule(wall, wake_reason::wall, i);
+    s.ff_.schedule(skin, wake_reason::skin, i);
+    for (const auto& [j, e] : pending) {
+      s.ff_.schedule(e, wake_reason::pair, j);
+      s.ff_.schedule(e, wake_reason::pair, i);
     }
-  }
-
-  template <class F>
-  static void for_each_neighbor(const Sim& s, index_t i, F&& f) {
-    const auto& l = s.list_.pairs();
-    for (index_t k = l.begin(i); k < l.end(i); ++k) f(l.partner[k]);
-    for (index_t k = s.reverse_.begin(i); k < s.reverse_.end(i); ++k) f(s.reverse_.partner[k]);
+    return true;
   }
 
   /// A sleeper may not touch anything, nor leave its skin: each such case is a missed event.
+  /// Every audit_rows_every steps, the rows' invariant over all pairs, and the awake spheres'
+  /// skins: a pair in range of its references but in no row is a missed pair.
   static void audit(Sim& s) {
     ++s.ff_.counters.audit_steps;
-    const real half_skin = 0.5 * s.list_.search().skin;
-    for (std::size_t i = 0; i < s.p_.size(); ++i) {
+    const real half_skin = 0.5 * s.rows_.skin();
+    const std::size_t n = s.p_.size();
+    for (std::size_t i = 0; i < n; ++i) {
       if (s.ff_.awake(i)) continue;
       const vec3 xi = where(s, i);
-      const real* ref = s.list_.reference_data() + 3 * i;
-      bool missed = (xi - vec3(ref[0], ref[1], ref[2])).norm() > half_skin;
+      bool missed = (xi - s.rows_.reference(i)).norm() > half_skin;
       if constexpr (Sim::wall_count > 0)
         for (std::size_t w = 0; w < Sim::wall_count; ++w)
           missed |= s.p_.radius[i] > s.walls_.side(w) * (xi.z() - s.walls_.height(w, s.time()));
-      for_each_neighbor(s, static_cast<index_t>(i), [&](index_t j) {
+      for (const index_t k : s.rows_.row(i)) {
+        const index_t j = s.rows_.other(k, static_cast<index_t>(i));
         vec3 d = xi - where(s, j);
         s.boundary_.minimum_image(d);
         const real rs = s.p_.radius[i] + s.p_.radius[j];
         missed |= d.squaredNorm() < rs * rs;
-      });
+      }
       s.ff_.counters.audit_missed += missed;
+    }
+    if (s.ff_.counters.audit_steps % audit_rows_every != 0) return;
+    const real skin = s.rows_.skin();
+    for (std::size_t i = 0; i < n; ++i) {
+      s.ff_.counters.audit_missed += (where(s, i) - s.rows_.reference(i)).norm() > half_skin;
+      for (std::size_t j = i + 1; j < n; ++j) {
+        vec3 d = s.rows_.reference(i) - s.rows_.reference(j);
+        s.boundary_.minimum_image(d);
+        const real range = s.p_.radius[i] + s.p_.radius[j] + skin;
+        if (d.squaredNorm() < range * range)
+          s.ff_.counters.audit_missed += s.rows_.find(static_cast<index_t>(i), static_cast<index_t>(j)) < 0;
+      }
     }
   }
 

@@ -63,29 +63,23 @@ public:
 
   /// Called by every thread of the team, after the pair pass (no barrier needed between:
   /// each thread adds only to the spheres it owns).
-  /// With `active`, only the spheres whose flag is set (the others are in free flight and
-  /// their positions in `p` are stale).
   template <class Team, class Particles>
   wall_tally run(Team tm, Particles& p, const std::vector<params_type>& prm, const std::array<wall_now, count>& ws,
-                 const wall_settings& s, std::int64_t step, const std::uint8_t* active = nullptr) {
+                 const wall_settings& s, std::int64_t step) {
     wall_tally t;
     const real* __restrict x = p.position.data()->data();
     const real* __restrict r = p.radius.data();
-    tm.for_owned_nowait(p.size(), [&](std::size_t i) {
-      if (active && !active[i]) return;
-      const real zi = x[3 * i + 2], ri = r[i];
-      bool touching = false;
-      for (std::size_t w = 0; w < count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
-      if constexpr (Law::has_friction) touching |= touch_[i] != 0;
-      if (touching || sentinel::not_a_number(zi)) [[unlikely]] {
-        const numeric_fault f = judge(i, zi, ri, ws, s, step);
-        if (f) {
-          if (!t.fault) t.fault = f;
-        } else {
-          t.contacts += evaluate(p, i, prm, ws, s);
-        }
-      }
-    });
+    tm.for_owned_nowait(p.size(), [&](std::size_t i) { visit(t, p, i, x[3 * i + 2], r[i], prm, ws, s, step); });
+    return t;
+  }
+
+  /// The same for the listed spheres only, on one thread (free-flight skipping: the others
+  /// are asleep and their positions in `p` are stale).
+  template <class Particles>
+  wall_tally run_listed(Particles& p, const std::vector<params_type>& prm, const std::array<wall_now, count>& ws,
+                        const wall_settings& s, std::int64_t step, const std::vector<index_t>& spheres) {
+    wall_tally t;
+    for (const index_t i : spheres) visit(t, p, i, p.position[i][2], p.radius[i], prm, ws, s, step);
     return t;
   }
 
@@ -110,6 +104,23 @@ public:
   }
 
 private:
+  /// Sphere i's height against every wall inline; evaluated out of line when it touches one.
+  template <class Particles>
+  void visit(wall_tally& t, Particles& p, std::size_t i, real zi, real ri, const std::vector<params_type>& prm,
+             const std::array<wall_now, count>& ws, const wall_settings& s, std::int64_t step) {
+    bool touching = false;
+    for (std::size_t w = 0; w < count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
+    if constexpr (Law::has_friction) touching |= touch_[i] != 0;
+    if (touching || sentinel::not_a_number(zi)) [[unlikely]] {
+      const numeric_fault f = judge(i, zi, ri, ws, s, step);
+      if (f) {
+        if (!t.fault) t.fault = f;
+      } else {
+        t.contacts += evaluate(p, i, prm, ws, s);
+      }
+    }
+  }
+
   /// The sentinels of one sphere against the walls, in wall order: NaN height, then for the
   /// first wall it touches, a centre beyond it or a runaway overlap.
   static numeric_fault judge(std::size_t i, real zi, real ri, const std::array<wall_now, count>& ws,
