@@ -194,6 +194,7 @@ public:
       ff_.load(a);
       rows_.load(a);
       touched_at_.assign(ff_.size(), -1);
+      turn_.assign(ff_.size(), -1);
     }
   }
 
@@ -414,10 +415,10 @@ private:
   bool rebuild_now_ = false;
   numeric_fault fault_;
   // Free-flight skipping only: sleep states and events, the rows refreshed per sphere (they
-  // replace list_), the step of each pair's and sphere's last check or contact, scratch.
+  // replace list_), the step of each sphere's last contact and pair-pass turn, scratch.
   free_flight_schedule ff_;
   local_verlet_rows<history_type> rows_;
-  std::vector<std::int64_t> pair_seen_, touched_at_;
+  std::vector<std::int64_t> touched_at_, turn_;
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> ff_pending_;
 };

@@ -34,7 +34,8 @@ std::size_t invariant_violations(const rows_t& rows, const particle_store<false>
       if (ij != ji) ++bad; // a pair is in both rows or in neither
       if (d.squaredNorm() < range * range && ij < 0) ++bad;
     }
-    for (const index_t k : rows.row(i)) bad += rows.first(k) >= rows.second(k);
+    for (const auto& e : rows.row(i))
+      bad += rows.first(e.pair) >= rows.second(e.pair) || rows.other(e.pair, static_cast<index_t>(i)) != e.partner;
   }
   return bad;
 }

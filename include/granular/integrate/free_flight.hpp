@@ -57,6 +57,13 @@ struct free_flight {
   vec3 velocity(real t, const vec3& g) const { return v0 + (t - t0) * g; }
   vec3 spin(real) const { return w0; }
 
+  /// An upper bound of rounding_scale(t) for both t = t_a and t = t_b, in one evaluation.
+  real rounding_bound(real t_a, real t_b, const vec3& g) const {
+    const real s = std::max(std::abs(t_a - t0), std::abs(t_b - t0)), t = std::max(std::abs(t_a), std::abs(t_b));
+    const real v = v0.cwiseAbs().maxCoeff(), a = g.cwiseAbs().maxCoeff();
+    return x0.cwiseAbs().maxCoeff() + s * v + 0.5 * s * s * a + t * (v + s * a);
+  }
+
   /// Magnitude of the terms that round in position(t) (the rounding is a few eps of it).
   real rounding_scale(real t, const vec3& g) const {
     const real s = std::abs(t - t0);
@@ -170,8 +177,7 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
   real box = 0;
   for (int k = 0; k < 3; ++k)
     if (Boundary::is_periodic(k)) box = std::max(box, boundary.length[k]);
-  const real scale = std::max(a.rounding_scale(t_now, g), a.rounding_scale(t_end, g)) +
-                     std::max(b.rounding_scale(t_now, g), b.rounding_scale(t_end, g)) + box;
+  const real scale = a.rounding_bound(t_now, t_end, g) + b.rounding_bound(t_now, t_end, g) + box;
   const real s = sum_of_radii * (1 + flight_relative_margin) +
                  flight_rounding_ulps * std::numeric_limits<real>::epsilon() * scale;
   const real s2 = s * s;

@@ -74,6 +74,7 @@ struct free_flight_sequencer {
         s.rows_.mark_touching(static_cast<index_t>(id));
       }
     s.touched_at_.assign(n, -1);
+    s.turn_.assign(n, -1);
   }
 
   static void due(Sim& s, index_t i, wake_reason why, bool close) {
@@ -122,8 +123,7 @@ struct free_flight_sequencer {
       if (wall < last) s.ff_.schedule(wall, wake_reason::wall, i);
       s.ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
     }
-    for (const index_t k : s.rows_.row(i)) {
-      const index_t j = s.rows_.other(k, i);
+    for (const auto& [k, j] : s.rows_.row(i)) {
       if (s.ff_.awake(j)) continue;
       const auto e = pair_contact(s, i, f, j, last);
       if (e < last) {
@@ -195,41 +195,46 @@ struct free_flight_sequencer {
     return s.ff_.awake(i) ? s.p_.position[i] : s.ff_.flight(i).position(s.time(), s.s_.gravity);
   }
 
-  /// Every pair with an awake sphere, once (the step stamp), in the order of the awake list
-  /// and the rows; the awake list grows when a touched sleeper wakes, so its row is checked too.
+  /// Every pair with an awake sphere, once: at the turn of whichever of its awake spheres
+  /// comes first in the awake list (a sphere's turn is stamped with the step), which grows
+  /// when a touched sleeper wakes, so the woken row is checked too.
   static void pair_pass(Sim& s) {
     using pass = typename Sim::pair_pass_type;
     auto& rows = s.rows_;
-    if (s.pair_seen_.size() < rows.pool_size()) s.pair_seen_.resize(rows.pool_size(), -1);
     const std::int64_t n = s.n_;
-    pair_tally t;
+    const real t = s.time();
+    const vec3& g = s.s_.gravity;
+    pair_tally tally;
     const auto& awake = s.ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
-      for (const index_t k : rows.row(i)) {
-        if (s.pair_seen_[k] == n) continue;
-        s.pair_seen_[k] = n;
-        const index_t lo = rows.first(k), hi = rows.second(k);
-        vec3 d = (lo == i ? s.p_.position[lo] : where(s, lo)) - (hi == i ? s.p_.position[hi] : where(s, hi));
+      s.turn_[i] = n;
+      const vec3 xi = s.p_.position[i];
+      const real ri = s.p_.radius[i];
+      for (const auto& [k, j] : rows.row(i)) {
+        if (s.turn_[j] == n) continue; // checked at j's turn
+        const bool sleeper = !s.ff_.awake(j);
+        vec3 d = xi - (sleeper ? s.ff_.flight(j).position(t, g) : s.p_.position[j]);
         s.boundary_.minimum_image(d);
-        const real r2 = d.squaredNorm(), rs = s.p_.radius[lo] + s.p_.radius[hi];
+        const real r2 = d.squaredNorm(), rs = ri + s.p_.radius[j];
         if (r2 < rs * rs) [[unlikely]] {
-          for (const index_t m : {lo, hi})
-            if (!s.ff_.awake(m)) {
-              wake(s, m, n, true);
-              ++s.ff_.counters.wakes_by_contact;
-            }
+          if (sleeper) {
+            wake(s, j, n, true);
+            ++s.ff_.counters.wakes_by_contact;
+          }
+          if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
+          const index_t lo = std::min(i, j), hi = std::max(i, j);
           const auto c = pass::evaluate(s.p_, s.pair_params_, rows, lo, hi, k, d, r2, s.s_.dt);
           pass::apply(s.p_, c);
           s.touched_at_[lo] = s.touched_at_[hi] = n;
-          ++t.contacts;
-          t.worst.add(c.i, c.j, c.c.delta, std::min(s.p_.radius[lo], s.p_.radius[hi]));
+          ++tally.contacts;
+          tally.worst.add(c.i, c.j, c.c.delta, std::min(ri, s.p_.radius[j]));
         } else if (rows.touching(k)) [[unlikely]] {
           rows.forget(k);
         }
       }
     }
-    s.slots_[0].pairs = t;
+    s.slots_[0].pairs = tally;
     s.timer_.lap(s.profile_.pairs);
   }
 
@@ -255,8 +260,7 @@ struct free_flight_sequencer {
     std::int64_t first = std::min(wall, skin);
     auto& pending = s.ff_pending_;
     pending.clear();
-    for (const index_t k : s.rows_.row(i)) {
-      const index_t j = s.rows_.other(k, i);
+    for (const auto& [k, j] : s.rows_.row(i)) {
       if (s.ff_.awake(j)) continue;
       const auto e = pair_contact(s, i, f, j, last);
       first = std::min(first, e);
@@ -290,8 +294,7 @@ struct free_flight_sequencer {
       if constexpr (Sim::wall_count > 0)
         for (std::size_t w = 0; w < Sim::wall_count; ++w)
           missed |= s.p_.radius[i] > s.walls_.side(w) * (xi.z() - s.walls_.height(w, s.time()));
-      for (const index_t k : s.rows_.row(i)) {
-        const index_t j = s.rows_.other(k, static_cast<index_t>(i));
+      for (const auto& [k, j] : s.rows_.row(i)) {
         vec3 d = xi - where(s, j);
         s.boundary_.minimum_image(d);
         const real rs = s.p_.radius[i] + s.p_.radius[j];

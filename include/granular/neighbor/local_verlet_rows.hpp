@@ -37,6 +37,12 @@ class local_verlet_rows {
 public:
   static constexpr bool has_history = !std::is_empty_v<History>;
   using pair_id = index_t;
+  /// An entry of a row: the pair and the partner (so the pass needs not look the pair up).
+  struct row_entry {
+    pair_id pair;
+    index_t partner;
+    friend bool operator==(const row_entry&, const row_entry&) = default;
+  };
 
   /// Rows from scratch for positions x (wrapped), radii R and the skin.
   template <class Particles, class Boundary>
@@ -64,14 +70,14 @@ public:
   /// |x - r_i|^2 (no image: x and r_i are unwrapped alike between refreshes).
   real displacement2(std::size_t i, const vec3& x) const { return (x - ref_[i]).squaredNorm(); }
 
-  const std::vector<pair_id>& row(std::size_t i) const { return rows_[i]; }
+  const std::vector<row_entry>& row(std::size_t i) const { return rows_[i]; }
   index_t first(pair_id k) const { return first_[k]; }
   index_t second(pair_id k) const { return second_[k]; }
   index_t other(pair_id k, index_t i) const { return first_[k] ^ second_[k] ^ i; }
   /// The pair of i and j, or -1 when they share none.
   std::int64_t find(index_t i, index_t j) const {
-    for (pair_id k : rows_[i])
-      if (other(k, i) == j) return k;
+    for (const row_entry& e : rows_[i])
+      if (e.partner == j) return e.pair;
     return -1;
   }
 
@@ -97,14 +103,13 @@ public:
     auto& row = rows_[i];
     std::size_t kept = 0;
     for (std::size_t m = 0; m < row.size(); ++m) {
-      const pair_id k = row[m];
-      const index_t j = other(k, i);
+      const auto [k, j] = row[m];
       if (touch_[k] || in_range(p, b, i, j)) {
-        row[kept++] = k;
+        row[kept++] = row[m];
         continue;
       }
       auto& rj = rows_[j];
-      rj.erase(std::find(rj.begin(), rj.end(), k));
+      rj.erase(std::find(rj.begin(), rj.end(), row_entry{k, i}));
       free_.push_back(k);
     }
     row.resize(kept);
@@ -144,7 +149,7 @@ public:
     std::size_t b = ref_.capacity() * sizeof(vec3) + (cell_of_.capacity() + slot_.capacity()) * sizeof(index_t) +
                     (first_.capacity() + second_.capacity() + free_.capacity()) * sizeof(index_t) + touch_.capacity() +
                     hist_.capacity() * sizeof(History) + class_of_.capacity();
-    for (const auto& r : rows_) b += r.capacity() * sizeof(pair_id) + sizeof(r);
+    for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
     for (const auto& g : grids_)
       for (const auto& c : g.cells) b += c.capacity() * sizeof(index_t) + sizeof(c);
     return b;
@@ -263,8 +268,8 @@ private:
     second_[k] = std::max(i, j);
     hist_[k] = zero_history<History>();
     touch_[k] = 0;
-    rows_[i].push_back(k);
-    rows_[j].push_back(k);
+    rows_[i].push_back({k, j});
+    rows_[j].push_back({k, i});
     return k;
   }
 
@@ -303,7 +308,7 @@ private:
   std::vector<index_t> first_, second_, free_;
   std::vector<History> hist_;
   std::vector<std::uint8_t> touch_;
-  std::vector<std::vector<pair_id>> rows_;
+  std::vector<std::vector<row_entry>> rows_;
 };
 
 } // namespace granular
