@@ -18,18 +18,14 @@ using sim_t = simulation<scene<hertz_mindlin, slab_walls<sinusoidal_motion>, per
 
 namespace {
 sim_t make(const particle_store<true>& p, real L, bool skip, bool audit) {
-  const std::vector<material> mats{material{}, material{}};
-  periodic_xy box;
-  box.length = vec3(L, L, 0);
-  run_settings rs;
-  rs.dt = 4e-7;
-  rs.skip_free_flight = skip;
-  rs.audit_free_flight = audit;
-  rs.wall_lever_full_radius = true;
-  rs.profile = true;
-  return sim_t(p, material_pair_table<hertz_mindlin>(mats, convention::lammps_2021),
-               material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021),
-               make_slab(3.5e-3, sinusoidal_motion::paper(0.31e-3, 890)), box, verlet_list(2e-4), rs);
+  const run_settings settings{.dt = 4e-7, .profile = true, .wall_lever_full_radius = true, .skip_free_flight = skip,
+                              .audit_free_flight = audit};
+  periodic_xy slab_box;
+  slab_box.length = vec3(L, L, 0);
+  const std::vector<material> glass(2);
+  return sim_t(p, material_pair_table<hertz_mindlin>(glass, convention::lammps_2021),
+               material_wall_table<hertz_mindlin>(glass, material{}, convention::lammps_2021),
+               make_slab(3.5e-3, sinusoidal_motion::paper(0.31e-3, 890)), slab_box, verlet_list(2e-4), settings);
 }
 } // namespace
 
@@ -53,10 +49,12 @@ int main(int argc, char** argv) {
     const auto& pr = s.profile();
     const double sphere_steps = c.sphere_steps ? static_cast<double>(c.sphere_steps) : 1.0;
     std::printf("%s: %.2f ns/particle-step (integrate+sleep %.2f, neighbour %.2f, pairs %.2f, walls %.2f); awake %.4f; "
-                "events/sphere-step %.5f; audit missed %llu in %llu steps; list builds %zu\n",
+                "events/sphere-step %.5f; row refreshes/sphere-step %.5f; audit missed %llu, late %llu in %llu steps; "
+                "list builds %zu\n",
                 mode ? "skip" : "step", ns[mode], pr.integrate * per, pr.neighbor * per, pr.pairs * per, pr.walls * per,
                 mode ? static_cast<double>(c.awake_sphere_steps) / sphere_steps : 1.0, static_cast<double>(c.events) / sphere_steps,
-                static_cast<unsigned long long>(c.audit_missed), static_cast<unsigned long long>(c.audit_steps), s.neighbor_builds());
+                static_cast<double>(c.row_refreshes) / sphere_steps, static_cast<unsigned long long>(c.audit_missed),
+                static_cast<unsigned long long>(c.audit_late), static_cast<unsigned long long>(c.audit_steps), s.neighbor_builds());
   }
   std::printf("skip/step: %.3f (%zu spheres, phi_l %.2f, phi_s %.2f, %ld steps)\n", ns[1] / ns[0], warm.particles().size(), phil, phis,
               steps);

@@ -91,11 +91,11 @@ def time_lammps(sc, data, steps, work, tag, nstyle):
     return r
 
 
-def time_granular(vm, sc, data, steps, work, tag, threads=1):
+def time_granular(vm, sc, data, steps, work, tag, threads=1, extra=()):
     out = os.path.join(work, f"granular_{tag}")
     r = common.run_vm(vm, ["--threads", str(threads), "--thread-probe-steps", "0", "--init-from", data, "--out", out, "--overwrite", "--t-end", repr(steps * sc.dt),
                            "--t-sample", repr((steps - 1) * sc.dt), "--sample-every", str(steps),
-                           "--dump-every", str(steps), "--checkpoint-every", str(10 * steps)] + sc.vm_args(),
+                           "--dump-every", str(steps), "--checkpoint-every", str(10 * steps)] + sc.vm_args() + list(extra),
                       os.path.join(work, f"granular_{tag}.log"), timed=True)
     s = json.load(open(os.path.join(out, "summary.json")))
     n = s["particles"]["large"] + s["particles"]["small"]
@@ -105,6 +105,7 @@ def time_granular(vm, sc, data, steps, work, tag, threads=1):
     perf = s.get("performance", {})  # newer builds: own memory estimate and a per-phase profile
     r["own_bpp"] = perf.get("memory_bytes_per_particle", float("nan"))
     r["profile"] = perf.get("profile_ns_per_particle_step", {})
+    r["free_flight"] = s.get("free_flight", {})
     return r
 
 

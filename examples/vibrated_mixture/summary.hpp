@@ -43,8 +43,9 @@ nlohmann::ordered_json free_flight_json(const run_config& c, const Sim& sim) {
   nlohmann::ordered_json j{{"mode", c.free_flight},
                            {"awake_fraction", c.free_flight == "skip" ? static_cast<double>(f.awake_sphere_steps) / n : 1.0},
                            {"events_per_sphere_step", static_cast<double>(f.events) / n},
-                           {"wakes_by_contact_per_sphere_step", static_cast<double>(f.wakes_by_contact) / n}};
-  if (c.audit) j["audit"] = {{"checked_steps", f.audit_steps}, {"missed", f.audit_missed}};
+                           {"wakes_by_contact_per_sphere_step", static_cast<double>(f.wakes_by_contact) / n},
+                           {"row_refreshes_per_sphere_step", static_cast<double>(f.row_refreshes) / n}};
+  if (c.audit) j["audit"] = {{"checked_steps", f.audit_steps}, {"missed", f.audit_missed}, {"late", f.audit_late}};
   return j;
 }
 

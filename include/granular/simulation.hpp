@@ -195,6 +195,7 @@ public:
       rows_.load(a);
       touched_at_.assign(ff_.size(), -1);
       turn_.assign(ff_.size(), -1);
+      clearance_.assign(ff_.size(), {});
     }
   }
 
@@ -419,6 +420,7 @@ private:
   free_flight_schedule ff_;
   local_verlet_rows<history_type> rows_;
   std::vector<std::int64_t> touched_at_, turn_;
+  std::vector<free_flight_clearance> clearance_;
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> ff_pending_;
 };

@@ -138,7 +138,7 @@ check "$PY -c \"import json; s=json.load(open('$T/th/summary.json')); assert s['
 # 14. --free-flight skip with --audit: no sleeper ever touched anything; most sphere-steps slept;
 #     a paused and resumed skip run is bit-identical to an uninterrupted one; bad modes refused.
 "$V" --out "$T/ff" "${SHORT[@]}" --free-flight skip --audit 2>"$T/ff.err"; rc=$?
-check "[ $rc -eq 0 ] && $PY -c \"import json; f=json.load(open('$T/ff/summary.json'))['free_flight']; assert f['mode'] == 'skip' and f['audit']['checked_steps'] == 20000 and f['audit']['missed'] == 0 and f['awake_fraction'] < 0.5, f\"" \
+check "[ $rc -eq 0 ] && $PY -c \"import json; f=json.load(open('$T/ff/summary.json'))['free_flight']; assert f['mode'] == 'skip' and f['audit']['checked_steps'] == 20000 and f['audit']['missed'] == 0 and f['audit']['late'] == 0 and f['awake_fraction'] < 0.5, f\"" \
   "skip run with audit (rc $rc): $(tail -2 "$T/ff.err")"
 "$V" --out "$T/ffp" "${SHORT[@]}" --free-flight skip --stop-after-steps 7777 2>/dev/null
 "$V" --resume "$T/ffp" 2>/dev/null

@@ -59,6 +59,7 @@ TEST_CASE("audit: no sleeper touches anything or leaves its skin in 10^5 shaken 
                          << ", wakes by contact " << c.wakes_by_contact << ", audited steps " << c.audit_steps);
   CHECK(c.audit_steps == 100000);
   CHECK(c.audit_missed == 0);
+  CHECK(c.audit_late == 0);
   CHECK(c.awake_sphere_steps < c.sphere_steps / 2); // most sphere-steps were skipped
   CHECK(c.events > 100);
   CHECK(s.wall_contacts() + s.pair_contacts() < s.particles().size()); // a dilute, collisional scene

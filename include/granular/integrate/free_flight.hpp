@@ -74,6 +74,21 @@ struct free_flight {
 
 /// Upper bounds of |z_w''| and |z_w'| of a wall motion: the curvature bound of the wall
 /// search. Only the motions known here; an unknown motion must bring its own overloads.
+/// The range [lo, hi] of a motion's displacement: a flight outside the envelope of a wall's
+/// positions cannot touch it (the first filter of the wall search).
+struct displacement_range {
+  real lo, hi;
+};
+inline displacement_range envelope(const static_motion&) { return {0, 0}; }
+inline displacement_range envelope(const sinusoidal_motion& m) {
+  return {m.offset - std::abs(m.amplitude), m.offset + std::abs(m.amplitude)};
+}
+template <class Motion>
+displacement_range envelope(const Motion&) {
+  static_assert(!std::is_same_v<Motion, Motion>, "free_flight.hpp: no envelope(Motion) for this wall motion; add an overload");
+  return {0, 0};
+}
+
 inline real max_acceleration(const static_motion&) { return 0; }
 inline real max_speed(const static_motion&) { return 0; }
 inline real max_acceleration(const sinusoidal_motion& m) { return std::abs(m.amplitude) * m.omega * m.omega; }
@@ -115,6 +130,16 @@ inline real worst_case_time(real g0, real g1, real M) {
   if (g1 < 0) return 2 * g0 / (root - g1);
   if (M > 0) return (g1 + root) / M;
   return std::numeric_limits<real>::infinity();
+}
+
+/// Smallest tau >= 0 with c + b tau + a tau^2 <= 0, for c > 0 (infinity when never): the
+/// time a parabola takes to reach a level.
+inline real first_crossing_time(real c, real b, real a) {
+  if (a < 0) return worst_case_time(c, b, -2 * a);
+  if (a == 0) return b < 0 ? c / -b : std::numeric_limits<real>::infinity();
+  const real disc = b * b - 4 * a * c;
+  if (b >= 0 || disc < 0) return std::numeric_limits<real>::infinity();
+  return 2 * c / (std::sqrt(disc) - b);
 }
 
 } // namespace detail
@@ -223,7 +248,9 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
 /// vanish before tau* = (g1 + sqrt(g1^2 + 2 M g0)) / M (detail::worst_case_time), so the
 /// steps before t_n + tau* are skipped and the gap is evaluated at the next one. The gap is
 /// reduced by a margin 1e-9 R + 32 eps (magnitudes of z, z_w, t |v|) before each bound; the
-/// answer is early only at a step where the gap is positive but below that margin. Each
+/// answer is early only at a step where the gap is positive but below that margin. Before the
+/// search, the steps before the flight reaches the envelope of the wall's positions (exact
+/// parabola against the margin of the whole window) are skipped. Each
 /// round advances at least one step; grazing flights (the gap nearly touches zero and
 /// recovers) take more rounds, far fewer than the steps they skip.
 template <class Motion, std::size_t N>
@@ -237,7 +264,27 @@ std::int64_t first_wall_contact_step(const free_flight& f, real radius, const fl
   const real wall_speed = max_speed(walls.motion);
   const real z_scale = std::abs(walls.planes[k].z0) + radius;
 
+  // The envelope first: the wall stays within z0 + envelope(motion), so the gap is at least
+  // side z(t) - (side z0 + R + the envelope's far side), a parabola in t; the steps before it
+  // reaches the largest margin of the window are clear (one step earlier, against rounding).
   std::int64_t n = n_now;
+  {
+    const auto env = envelope(walls.motion);
+    const real t_a = flight_step_time(t_origin, n_now, dt), t_b = flight_step_time(t_origin, n_horizon, dt);
+    const real err_max = flight_relative_margin * radius +
+                         flight_rounding_ulps * eps *
+                             (z_scale + f.rounding_bound(t_a, t_b, g) + std::abs(walls.planes[k].z0) +
+                              std::max(std::abs(env.lo), std::abs(env.hi)) + std::max(std::abs(t_a), std::abs(t_b)) * wall_speed);
+    const real level = side * walls.planes[k].z0 + radius + (side > 0 ? env.hi : -env.lo) + err_max;
+    const real s = t_a - f.t0;
+    const real c = side * (f.x0[2] + s * f.v0[2] + 0.5 * s * s * g[2]) - level;
+    if (c > 0) {
+      const std::int64_t j = detail::clear_steps(detail::first_crossing_time(c, side * (f.v0[2] + s * g[2]), 0.5 * side * g[2]), dt,
+                                                 n_horizon - n_now);
+      if (j < 0) return no_contact_step;
+      n = n_now + j - 1;
+    }
+  }
   while (true) {
     const real t = flight_step_time(t_origin, n, dt);
     const real s = t - f.t0;

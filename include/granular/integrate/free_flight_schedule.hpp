@@ -32,11 +32,23 @@ struct wake_event {
   }
 };
 
+/// An awake sphere's clearance from its sleeping partners (free_flight_sequencer::pair_pass):
+/// none of them can touch it while |x - position| + speed tau + |g| tau^2 / 2 < gap, tau the
+/// time since `step`. Not part of a checkpoint: it only saves checks that cannot find a contact.
+struct free_flight_clearance {
+  vec3 position = vec3::Zero();
+  real gap = 0, speed = 0;
+  std::int64_t step = 0;
+  bool valid = false;
+};
+
 /// What the schedule counts (summary.json's free_flight block).
 struct free_flight_counters {
   std::uint64_t sphere_steps = 0, awake_sphere_steps = 0, events = 0, wakes_by_contact = 0;
   std::uint64_t row_refreshes = 0; ///< rows refreshed one sphere at a time (awake or asleep)
-  std::uint64_t audit_steps = 0, audit_missed = 0; ///< audit: sleepers found overlapping or out of their skin
+  /// Audit: steps checked; contacts missed (a sleeper touching a wall or a partner, a pair in
+  /// range that no row holds); refreshes late (a sphere beyond its skin).
+  std::uint64_t audit_steps = 0, audit_missed = 0, audit_late = 0;
 };
 
 class free_flight_schedule {

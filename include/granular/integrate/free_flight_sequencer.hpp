@@ -15,11 +15,13 @@
 //      skin exit is predicted within a step; its wall, skin and sleeping-partner events are
 //      scheduled;
 //   6. with audit on, every sleeper is checked against its row, the walls and its skin, and
-//      every 256 steps the rows against all pairs.
+//      every few hundred steps the rows against all pairs.
 // Valid only when a free sphere feels nothing but gravity: contact laws with friction (the
 // touch flags say when a contact ended), flat walls, a search with a skin.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -34,8 +36,11 @@ namespace granular {
 
 template <class Sim>
 struct free_flight_sequencer {
-  static constexpr std::int64_t horizon = 50000; ///< steps a prediction looks ahead
-  static constexpr std::int64_t audit_rows_every = 256;
+  static constexpr std::int64_t horizon = 50000; ///< steps a contact prediction looks ahead
+  /// A sleeper's row is refreshed at least this often (its skin event is clipped here), so a
+  /// pair prediction that reaches beyond the next refresh needs not be repeated at this one.
+  static constexpr std::int64_t refresh_horizon = horizon / 2;
+  static constexpr std::uint64_t audit_rows_every = 256; ///< at least; more for large N
   static_assert(horizon + 2 < free_flight_schedule::wheel_size, "every event must fit on the schedule's wheel");
 
   static void run(Sim& s, std::int64_t steps) {
@@ -75,6 +80,7 @@ struct free_flight_sequencer {
       }
     s.touched_at_.assign(n, -1);
     s.turn_.assign(n, -1);
+    s.clearance_.assign(n, {});
   }
 
   static void due(Sim& s, index_t i, wake_reason why, bool close) {
@@ -93,6 +99,7 @@ struct free_flight_sequencer {
     s.p_.force[i] = s.p_.mass[i] * s.s_.gravity;
     s.p_.rotation.torque[i].setZero();
     s.ff_.wake(i);
+    s.clearance_[i].valid = false;
   }
 
   /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
@@ -105,16 +112,17 @@ struct free_flight_sequencer {
     s.boundary_.wrap(w);
     s.ff_.shift(i, w - x);
     const auto& f = s.ff_.flight(i);
-    s.rows_.refresh(s.p_, s.boundary_, i, f.position(t, s.s_.gravity), [](index_t, index_t) {});
+    s.rows_.refresh(s.p_, s.boundary_, i, f.position(t, s.s_.gravity), [&](index_t, index_t j) { s.clearance_[j].valid = false; });
     ++s.ff_.counters.row_refreshes;
     if (!schedule_sleeper(s, i, f)) wake(s, i, s.n_, close);
   }
 
   /// Schedules sleeper i's skin exit, its wall contact when none is pending, and a contact
-  /// with each sleeping partner; false when one of them is due within a step.
+  /// with each sleeping partner whose last prediction does not reach past the next refresh
+  /// (a new pair has none); false when one of them is due within a step.
   static bool schedule_sleeper(Sim& s, index_t i, const free_flight& f) {
     const std::int64_t n = s.n_, last = n + horizon;
-    const std::int64_t skin = skin_exit(s, i, f, last);
+    const std::int64_t skin = skin_exit(s, i, f);
     if (skin <= n + 1) return false;
     s.ff_.schedule(skin, wake_reason::skin, i);
     if (s.ff_.wall_due(i) == no_contact_step) {
@@ -124,8 +132,9 @@ struct free_flight_sequencer {
       s.ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
     }
     for (const auto& [k, j] : s.rows_.row(i)) {
-      if (s.ff_.awake(j)) continue;
+      if (s.ff_.awake(j) || s.rows_.mark(k) > n + refresh_horizon) continue;
       const auto e = pair_contact(s, i, f, j, last);
+      s.rows_.set_mark(k, std::min(e, last));
       if (e < last) {
         s.ff_.schedule(e, wake_reason::pair, i);
         s.ff_.schedule(e, wake_reason::pair, j);
@@ -163,7 +172,8 @@ struct free_flight_sequencer {
         return false;
       }
       s.boundary_.wrap(x);
-      s.rows_.refresh(s.p_, s.boundary_, i, x, [](index_t, index_t) {});
+      s.clearance_[i].valid = false;
+      s.rows_.refresh(s.p_, s.boundary_, i, x, [&](index_t, index_t j) { s.clearance_[j].valid = false; });
       ++s.ff_.counters.row_refreshes;
     }
     if (s.n_ % s.s_.check_interval == 0) {
@@ -174,7 +184,9 @@ struct free_flight_sequencer {
     return true;
   }
 
-  static std::int64_t skin_exit(const Sim& s, index_t i, const free_flight& f, std::int64_t last) {
+  /// The skin exit, or the refresh horizon when it comes first.
+  static std::int64_t skin_exit(const Sim& s, index_t i, const free_flight& f) {
+    const std::int64_t last = s.n_ + refresh_horizon;
     return std::min(last, first_skin_exit_step(f, s.rows_.reference(i), 0.5 * s.rows_.skin(), s.s_.gravity, s.s_.dt,
                                                s.s_.t0, s.n_, last));
   }
@@ -198,11 +210,18 @@ struct free_flight_sequencer {
   /// Every pair with an awake sphere, once: at the turn of whichever of its awake spheres
   /// comes first in the awake list (a sphere's turn is stamped with the step), which grows
   /// when a touched sleeper wakes, so the woken row is checked too.
+  ///
+  /// An awake sphere's sleeping partners are skipped while its clearance holds: at the last
+  /// check of all of them, the smallest gap c and the largest speed V among them, and its own
+  /// position x_c; a sleeper moves at most V tau + |g| tau^2 / 2 in the time tau since (its
+  /// flight is a parabola), so while |x_i - x_c| + V tau + |g| tau^2 / 2 < c none can touch.
+  /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
+  /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
   static void pair_pass(Sim& s) {
     using pass = typename Sim::pair_pass_type;
     auto& rows = s.rows_;
     const std::int64_t n = s.n_;
-    const real t = s.time();
+    const real t = s.time(), G = s.s_.gravity.norm();
     const vec3& g = s.s_.gravity;
     pair_tally tally;
     const auto& awake = s.ff_.awake_list();
@@ -211,9 +230,17 @@ struct free_flight_sequencer {
       s.turn_[i] = n;
       const vec3 xi = s.p_.position[i];
       const real ri = s.p_.radius[i];
+      auto& cl = s.clearance_[i];
+      bool clear = false;
+      if (cl.valid) {
+        const real tau = static_cast<real>(n - cl.step) * s.s_.dt;
+        clear = (xi - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap;
+      }
+      real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
       for (const auto& [k, j] : rows.row(i)) {
         if (s.turn_[j] == n) continue; // checked at j's turn
         const bool sleeper = !s.ff_.awake(j);
+        if (sleeper && clear) continue;
         vec3 d = xi - (sleeper ? s.ff_.flight(j).position(t, g) : s.p_.position[j]);
         s.boundary_.minimum_image(d);
         const real r2 = d.squaredNorm(), rs = ri + s.p_.radius[j];
@@ -229,10 +256,16 @@ struct free_flight_sequencer {
           s.touched_at_[lo] = s.touched_at_[hi] = n;
           ++tally.contacts;
           tally.worst.add(c.i, c.j, c.c.delta, std::min(ri, s.p_.radius[j]));
-        } else if (rows.touching(k)) [[unlikely]] {
-          rows.forget(k);
+        } else {
+          if (rows.touching(k)) [[unlikely]] rows.forget(k);
+          if (sleeper) {
+            gap = std::min(gap, std::sqrt(r2) - rs);
+            speed2 = std::max(speed2, s.ff_.flight(j).velocity(t, g).squaredNorm());
+          }
         }
       }
+      if (!clear) // margin: 1e-9 of the contact distance against rounding
+        cl = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
     }
     s.slots_[0].pairs = tally;
     s.timer_.lap(s.profile_.pairs);
@@ -256,7 +289,7 @@ struct free_flight_sequencer {
     const vec3& g = s.s_.gravity;
     const free_flight f{s.p_.position[i], s.p_.velocity[i] + (0.5 * s.s_.dt) * g, s.p_.rotation.omega[i], s.time()};
     const std::int64_t n = s.n_, last = n + horizon;
-    const std::int64_t wall = wall_contact(s, i, f, last), skin = skin_exit(s, i, f, last);
+    const std::int64_t wall = wall_contact(s, i, f, last), skin = skin_exit(s, i, f);
     std::int64_t first = std::min(wall, skin);
     auto& pending = s.ff_pending_;
     pending.clear();
@@ -264,7 +297,7 @@ struct free_flight_sequencer {
       if (s.ff_.awake(j)) continue;
       const auto e = pair_contact(s, i, f, j, last);
       first = std::min(first, e);
-      if (e < last) pending.emplace_back(j, e);
+      pending.emplace_back(k, std::min(e, last));
     }
     if (first <= n + 1) { // about to touch something: stays awake until then
       s.ff_.retry_at(i, first);
@@ -273,45 +306,51 @@ struct free_flight_sequencer {
     s.ff_.sleep(i, f, wall < last ? wall : no_contact_step);
     if (wall < last) s.ff_.schedule(wall, wake_reason::wall, i);
     s.ff_.schedule(skin, wake_reason::skin, i);
-    for (const auto& [j, e] : pending) {
-      s.ff_.schedule(e, wake_reason::pair, j);
+    for (const auto& [k, e] : pending) {
+      s.rows_.set_mark(k, e);
+      if (e == last) continue;
+      s.ff_.schedule(e, wake_reason::pair, s.rows_.other(k, i));
       s.ff_.schedule(e, wake_reason::pair, i);
     }
+    for (const auto& [k, j] : s.rows_.row(i)) s.clearance_[j].valid = false; // a new flight near them
     return true;
   }
 
-  /// A sleeper may not touch anything, nor leave its skin: each such case is a missed event.
-  /// Every audit_rows_every steps, the rows' invariant over all pairs, and the awake spheres'
-  /// skins: a pair in range of its references but in no row is a missed pair.
+  /// A sleeper may not touch anything (a missed contact) nor be beyond its skin (its refresh
+  /// came late). Every few hundred steps, the rows against all pairs (a pair in range of its
+  /// references that no row holds is a missed pair) and the awake spheres' skins.
   static void audit(Sim& s) {
-    ++s.ff_.counters.audit_steps;
+    auto& c = s.ff_.counters;
+    ++c.audit_steps;
     const real half_skin = 0.5 * s.rows_.skin();
     const std::size_t n = s.p_.size();
     for (std::size_t i = 0; i < n; ++i) {
       if (s.ff_.awake(i)) continue;
       const vec3 xi = where(s, i);
-      bool missed = (xi - s.rows_.reference(i)).norm() > half_skin;
+      c.audit_late += (xi - s.rows_.reference(i)).norm() > half_skin;
+      bool touching = false;
       if constexpr (Sim::wall_count > 0)
         for (std::size_t w = 0; w < Sim::wall_count; ++w)
-          missed |= s.p_.radius[i] > s.walls_.side(w) * (xi.z() - s.walls_.height(w, s.time()));
+          touching |= s.p_.radius[i] > s.walls_.side(w) * (xi.z() - s.walls_.height(w, s.time()));
       for (const auto& [k, j] : s.rows_.row(i)) {
         vec3 d = xi - where(s, j);
         s.boundary_.minimum_image(d);
         const real rs = s.p_.radius[i] + s.p_.radius[j];
-        missed |= d.squaredNorm() < rs * rs;
+        touching |= d.squaredNorm() < rs * rs;
       }
-      s.ff_.counters.audit_missed += missed;
+      c.audit_missed += touching;
     }
-    if (s.ff_.counters.audit_steps % audit_rows_every != 0) return;
+    // all pairs: about 16384 pair tests per step on average, at least every 256 steps
+    const std::uint64_t every = std::max<std::uint64_t>(audit_rows_every, n * (n - 1) / 2 / 16384);
+    if (c.audit_steps % every != 0) return;
     const real skin = s.rows_.skin();
     for (std::size_t i = 0; i < n; ++i) {
-      s.ff_.counters.audit_missed += (where(s, i) - s.rows_.reference(i)).norm() > half_skin;
+      c.audit_late += (where(s, i) - s.rows_.reference(i)).norm() > half_skin;
       for (std::size_t j = i + 1; j < n; ++j) {
         vec3 d = s.rows_.reference(i) - s.rows_.reference(j);
         s.boundary_.minimum_image(d);
         const real range = s.p_.radius[i] + s.p_.radius[j] + skin;
-        if (d.squaredNorm() < range * range)
-          s.ff_.counters.audit_missed += s.rows_.find(static_cast<index_t>(i), static_cast<index_t>(j)) < 0;
+        if (d.squaredNorm() < range * range) c.audit_missed += s.rows_.find(static_cast<index_t>(i), static_cast<index_t>(j)) < 0;
       }
     }
   }

@@ -54,7 +54,7 @@ public:
     cell_of_.assign(n, 0);
     slot_.assign(n, 0);
     rows_.assign(n, {});
-    first_.clear(); second_.clear(); hist_.clear(); touch_.clear(); free_.clear();
+    first_.clear(); second_.clear(); hist_.clear(); touch_.clear(); free_.clear(); mark_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       ref_[i] = p.position[i];
       insert(static_cast<index_t>(i), grids_[class_of_[i]].cell_index(ref_[i]));
@@ -89,6 +89,10 @@ public:
     clear_history(hist_[k]);
     touch_[k] = 0;
   }
+  /// A step the user keeps with a pair (free-flight skipping: how far its contact prediction
+  /// reaches); -1 for a pair just added.
+  std::int64_t mark(pair_id k) const { return mark_[k]; }
+  void set_mark(pair_id k, std::int64_t step) { mark_[k] = step; }
 
   /// Sphere i (now at x, wrapped) takes x as its reference; its row loses the pairs out of
   /// range that do not touch and gains those in range. on_new(k, j) for each new pair.
@@ -119,7 +123,7 @@ public:
   template <class Archive>
   void save(Archive& a) const {
     a.put(skin_); a.put(ref_); a.put(cell_of_); a.put(class_of_);
-    a.put(first_); a.put(second_); a.put(hist_); a.put(touch_); a.put(free_);
+    a.put(first_); a.put(second_); a.put(hist_); a.put(touch_); a.put(free_); a.put(mark_);
     put_nested(a, rows_);
     a.put(std::uint64_t{grids_.size()});
     for (const auto& g : grids_) {
@@ -130,7 +134,7 @@ public:
   template <class Archive>
   void load(Archive& a) {
     a.get(skin_); a.get(ref_); a.get(cell_of_); a.get(class_of_);
-    a.get(first_); a.get(second_); a.get(hist_); a.get(touch_); a.get(free_);
+    a.get(first_); a.get(second_); a.get(hist_); a.get(touch_); a.get(free_); a.get(mark_);
     get_nested(a, rows_);
     std::uint64_t grids = 0;
     a.get(grids);
@@ -148,6 +152,7 @@ public:
   std::size_t memory_bytes() const {
     std::size_t b = ref_.capacity() * sizeof(vec3) + (cell_of_.capacity() + slot_.capacity()) * sizeof(index_t) +
                     (first_.capacity() + second_.capacity() + free_.capacity()) * sizeof(index_t) + touch_.capacity() +
+                    mark_.capacity() * sizeof(std::int64_t) +
                     hist_.capacity() * sizeof(History) + class_of_.capacity();
     for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
     for (const auto& g : grids_)
@@ -263,11 +268,13 @@ private:
     } else {
       k = static_cast<pair_id>(first_.size());
       first_.push_back(0); second_.push_back(0); hist_.push_back(zero_history<History>()); touch_.push_back(0);
+      mark_.push_back(-1);
     }
     first_[k] = std::min(i, j);
     second_[k] = std::max(i, j);
     hist_[k] = zero_history<History>();
     touch_[k] = 0;
+    mark_[k] = -1;
     rows_[i].push_back({k, j});
     rows_[j].push_back({k, i});
     return k;
@@ -308,6 +315,7 @@ private:
   std::vector<index_t> first_, second_, free_;
   std::vector<History> hist_;
   std::vector<std::uint8_t> touch_;
+  std::vector<std::int64_t> mark_;
   std::vector<std::vector<row_entry>> rows_;
 };
 
