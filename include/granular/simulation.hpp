@@ -71,8 +71,10 @@ public:
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
   /// Free flight can be skipped when a free sphere feels gravity alone and the loop can tell
-  /// when a contact ended: a law with friction (touch flags), a search with a skin.
-  static constexpr bool can_skip_free_flight = has_friction && list_type::tracks_displacement &&
+  /// when a contact ended: a law with friction (touch flags) that acts only in contact (a law
+  /// with a force at a distance declares `acts_beyond_contact = true`), a search with a skin.
+  static constexpr bool law_acts_beyond_contact = requires { requires law::acts_beyond_contact; };
+  static constexpr bool can_skip_free_flight = has_friction && !law_acts_beyond_contact && list_type::tracks_displacement &&
                                                requires(const search_type& s) { { s.skin } -> std::convertible_to<real>; };
 
   simulation(particles_type particles, pair_table<params_type> pair_params, std::vector<params_type> wall_params,
@@ -95,7 +97,8 @@ public:
     validate_setup();
     wall_pass_.resize(p_.size());
     if (s_.skip_free_flight && !can_skip_free_flight)
-      throw invalid_parameter("skip_free_flight needs a law with friction and a search with a skin (verlet_list)");
+      throw invalid_parameter("skip_free_flight needs a law with friction that acts only in contact and a search with a "
+                              "skin (verlet_list)");
   }
 
   /// Advance one step of velocity Verlet.

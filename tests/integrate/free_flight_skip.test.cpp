@@ -98,3 +98,29 @@ TEST_CASE("a checkpoint of the skip path resumes bit-identically", "[free_flight
   }
   CHECK(a.free_flight().events > 0);
 }
+
+namespace {
+/// Hertz-Mindlin that says it also acts at a distance (as a cohesive law would).
+struct reaching_law : hertz_mindlin {
+  static constexpr bool acts_beyond_contact = true;
+};
+} // namespace
+
+TEST_CASE("skipping is refused where a free sphere would feel more than gravity", "[free_flight][skip]") {
+  run_settings rs;
+  rs.dt = 4e-7;
+  rs.skip_free_flight = true;
+  periodic_xy box;
+  box.length = vec3(L, L, 0);
+  const std::vector<material> mats{material{}, material{}};
+  const auto slab = make_slab(H, sinusoidal_motion::paper(0.31e-3, 890));
+  using reaching = simulation<scene<reaching_law, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>>;
+  using frictionless = simulation<scene<hertz_frictionless, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>>;
+  STATIC_REQUIRE_FALSE(reaching::can_skip_free_flight);
+  STATIC_REQUIRE_FALSE(frictionless::can_skip_free_flight);
+  STATIC_REQUIRE(sim_t::can_skip_free_flight);
+  CHECK_THROWS_WITH(reaching(mixture(), material_pair_table<reaching_law>(mats, convention::lammps_2021),
+                             material_wall_table<reaching_law>(mats, material{}, convention::lammps_2021), slab, box,
+                             verlet_list(2e-4), rs),
+                    Catch::Contains("acts only in contact"));
+}
