@@ -204,3 +204,30 @@ TEST_CASE("a NaN velocity with all pairs: the sentinel names the sphere that wen
   // The spheres that never touched the bad one keep finite states.
   CHECK(sim.particles().velocity[0].allFinite());
 }
+
+TEST_CASE("the skip path raises the step path's faults, also when the spheres slept first", "[integrate][sentinel][skip]") {
+  auto pair_far = quiet_row(); // 3 and 5, 2 mm apart, approaching at 2 x 25 m/s: 3-4 steps of free flight
+  pair_far.position[5] = pair_far.position[3] + vec3(2 * r + 2e-3, 0, 0);
+  pair_far.position[4].y() = 8e-3;
+  pair_far.velocity[3] = vec3(25, 0, 0);
+  pair_far.velocity[5] = vec3(-25, 0, 0);
+  auto lid_far = quiet_row(); // sphere 0 tunnels through the lid after a few free steps
+  lid_far.position[0].z() = 0.5 * H;
+  lid_far.velocity[0] = vec3(0, 0, 60); // 0.6 mm per step
+  auto floor_far = quiet_row(); // sphere 2 hits the floor hard after a few free steps
+  floor_far.position[2].z() = 0.5 * H;
+  floor_far.velocity[2] = vec3(0, 0, -50);
+  for (const auto* p : {&pair_far, &lid_far, &floor_far}) {
+    auto step = make(*p, huge_dt());
+    run_settings rs = huge_dt();
+    rs.skip_free_flight = true;
+    auto skip = make(*p, rs);
+    const simulation_error a = stop_of(step, 50), b = stop_of(skip, 50);
+    INFO("step path: " << a.what() << "\nskip path: " << b.what());
+    CHECK(a.kind == b.kind);
+    CHECK(a.step == b.step);
+    CHECK(a.particle == b.particle);
+    CHECK(a.step > 2); // the fault came after the spheres could sleep
+    CHECK(skip.free_flight().awake_sphere_steps < skip.free_flight().sphere_steps);
+  }
+}
