@@ -4,8 +4,9 @@
 series) and once with --free-flight skip (runs/sweep/skip_check/<point>, made with the options
 of the step run plus --free-flight skip). The trajectories part (chaos), so the comparison is
 statistical: each observable is measured in the 1 s windows of the analysis interval (3-5 s)
-of each run, its error is the standard error over those windows, and the difference
-skip - step is reported in units of the combined error.
+of each run and averaged into the run's value; over the seeds of each path (the series' run
+and runs/sweep/seeds_<path>/<point>_s<seed>) the mean and its standard error follow, and the
+difference skip - step is reported in units of the combined error.
 
     python3 scripts/skip_compare.py [--runs runs/sweep] [--analyse build/.../structure_analysis]
 """
@@ -53,9 +54,24 @@ def windows(folder, analyse, t0=3.0, t1=5.0):
     return out
 
 
-def mean_err(ws, key):
-    v = [w[key] for w in ws]
-    return statistics.fmean(v), (statistics.stdev(v) / math.sqrt(len(v)) if len(v) > 1 else float("nan"))
+def run_value(folder, analyse, key):
+    """A run's value: the mean over its 1 s windows of 3-5 s."""
+    return statistics.fmean(w[key] for w in windows(folder, analyse))
+
+
+def runs_of(runs, series, seeds_series, point):
+    """The first seed's run (the series) and the further seeds (<point>_s<seed>)."""
+    out = [os.path.join(runs, series, point)]
+    base = os.path.join(runs, seeds_series)
+    if os.path.isdir(base):
+        out += [os.path.join(base, n) for n in sorted(os.listdir(base)) if n.startswith(point + "_s") and
+                os.path.exists(os.path.join(base, n, "summary.json"))]
+    return [f for f in out if os.path.exists(os.path.join(f, "summary.json"))]
+
+
+def mean_err(values):
+    m = statistics.fmean(values)
+    return m, (statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan"))
 
 
 def main(argv=None):
@@ -67,26 +83,26 @@ def main(argv=None):
     ap.add_argument("--json", help="write the comparison here")
     args = ap.parse_args(argv)
     result = []
-    for name in sorted(os.listdir(os.path.join(args.runs, args.skip_series))):
-        skip = os.path.join(args.runs, args.skip_series, name)
-        step = os.path.join(args.runs, args.step_series, name)
-        if not (os.path.exists(os.path.join(skip, "summary.json")) and os.path.exists(os.path.join(step, "summary.json"))):
+    for point in sorted(os.listdir(os.path.join(args.runs, args.skip_series))):
+        step = runs_of(args.runs, args.step_series, "seeds_step", point)
+        skip = runs_of(args.runs, args.skip_series, "seeds_skip", point)
+        if not step or not skip:
             continue
-        ws, wk = windows(step, args.analyse), windows(skip, args.analyse)
-        ss, sk = rp.load_json(os.path.join(step, "summary.json")), rp.load_json(os.path.join(skip, "summary.json"))
-        print(f"\n{name}: step {ss['wall_seconds']:.0f} s ({ss['ns_per_particle_step']:.2f} ns/particle-step), "
-              f"skip {sk['wall_seconds']:.0f} s ({sk['ns_per_particle_step']:.2f}); awake fraction "
-              f"{sk['free_flight']['awake_fraction']:.4f}")
-        print("| observable (3-5 s, 1 s windows) | step | skip | (skip - step) / combined error |")
+        cost = {m: [rp.load_json(os.path.join(f, "summary.json")) for f in fs] for m, fs in (("step", step), ("skip", skip))}
+        print(f"\n{point}: {len(step)} step runs ({statistics.fmean(c['ns_per_particle_step'] for c in cost['step']):.2f} "
+              f"ns/particle-step), {len(skip)} skip runs ({statistics.fmean(c['ns_per_particle_step'] for c in cost['skip']):.2f}; "
+              f"awake fraction {statistics.fmean(c['free_flight']['awake_fraction'] for c in cost['skip']):.4f}); "
+              "not a benchmark: the runs shared the machine with other work")
+        print("| observable (3-5 s; mean over seeds +- seed error) | step | skip | (skip - step) / combined error |")
         print("|---|---|---|---|")
         rows = {}
         for key, label in KEYS:
-            (a, ea), (b, eb) = mean_err(ws, key), mean_err(wk, key)
-            z = (b - a) / math.hypot(ea, eb) if ea > 0 or eb > 0 else float("nan")
+            (a, ea), (b, eb) = mean_err([run_value(f, args.analyse, key) for f in step]), \
+                mean_err([run_value(f, args.analyse, key) for f in skip])
+            z = (b - a) / math.hypot(ea, eb) if (ea > 0 or eb > 0) else float("nan")
             rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z)
             print(f"| {label} | {a:.4g} +- {ea:.2g} | {b:.4g} +- {eb:.2g} | {z:+.2f} |")
-        result.append(dict(point=name, step_ns=ss["ns_per_particle_step"], skip_ns=sk["ns_per_particle_step"],
-                           awake=sk["free_flight"]["awake_fraction"], observables=rows))
+        result.append(dict(point=point, step_runs=len(step), skip_runs=len(skip), observables=rows))
     if args.json:
         json.dump(result, open(args.json, "w"), indent=1)
 

@@ -53,6 +53,9 @@ struct run_settings {
   /// contact sleeps on its exact parabola until a predicted contact or skin exit.
   bool skip_free_flight = false;
   bool audit_free_flight = false; ///< with skip_free_flight: check every sleeper at every step
+  /// With skip_free_flight: awake spheres skip their sleeping partners while a clearance holds
+  /// (off: check them every step; the results are the same, only slower).
+  bool free_flight_clearances = true;
 };
 
 template <class Scene>
@@ -131,6 +134,8 @@ public:
   void set_threads(int threads) { s_.threads = std::max(1, threads); }
 
   // --- state ------------------------------------------------------------------------------
+  /// The state at the end of the last run() call. With skip_free_flight, a sleeping sphere's
+  /// motion is its flight: changes written here between calls reach the awake spheres only.
   particles_type& particles() { return p_; }
   const particles_type& particles() const { return p_; }
   std::int64_t step_count() const { return n_; }

@@ -33,7 +33,7 @@ particle_store<true> mixture() {
   return p;
 }
 
-sim_t make(const particle_store<true>& p, bool skip, bool audit = false, bool restore = false) {
+sim_t make(const particle_store<true>& p, bool skip, bool audit = false, bool restore = false, bool clearances = true) {
   const std::vector<material> mats{material{}, material{}};
   periodic_xy box;
   box.length = vec3(L, L, 0);
@@ -41,6 +41,7 @@ sim_t make(const particle_store<true>& p, bool skip, bool audit = false, bool re
   rs.dt = 4e-7;
   rs.skip_free_flight = skip;
   rs.audit_free_flight = audit;
+  rs.free_flight_clearances = clearances;
   rs.wall_lever_full_radius = true;
   auto pairs = material_pair_table<hertz_mindlin>(mats, convention::lammps_2021);
   auto walls = material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021);
@@ -123,4 +124,16 @@ TEST_CASE("skipping is refused where a free sphere would feel more than gravity"
                              material_wall_table<reaching_law>(mats, material{}, convention::lammps_2021), slab, box,
                              verlet_list(2e-4), rs),
                     Catch::Contains("acts only in contact"));
+}
+
+TEST_CASE("clearances only skip checks that cannot find a contact: the run is bit-identical without them",
+          "[free_flight][skip]") {
+  auto with = make(mixture(), true), without = make(mixture(), true, false, false, false);
+  with.run(30000);
+  without.run(30000);
+  for (std::size_t i = 0; i < with.particles().size(); ++i) {
+    CHECK(with.particles().position[i] == without.particles().position[i]);
+    CHECK(with.particles().velocity[i] == without.particles().velocity[i]);
+  }
+  CHECK(with.free_flight().events == without.free_flight().events);
 }

@@ -232,7 +232,7 @@ struct free_flight_sequencer {
       const real ri = s.p_.radius[i];
       auto& cl = s.clearance_[i];
       bool clear = false;
-      if (cl.valid) {
+      if (cl.valid && s.s_.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s_.dt;
         clear = (xi - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap;
       }
