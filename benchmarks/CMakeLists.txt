@@ -12,3 +12,5 @@ add_subdirectory(accuracy)
 # Free-flight skipping against the step path (a plain program that prints its figures).
 add_executable(free_flight_step free_flight/free_flight_step.cpp)
 target_link_libraries(free_flight_step PRIVATE granular::granular granular_warnings)
+add_executable(free_flight_seeds free_flight/free_flight_seeds.cpp)
+target_link_libraries(free_flight_seeds PRIVATE granular::granular granular_warnings)

@@ -32,8 +32,7 @@ def reference_rows(path):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", default="runs/sweep")
-    ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
+    rp.add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--series", default="convention_ratio3")
     args = ap.parse_args(argv)

@@ -48,6 +48,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_structure import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
 
 
+def add_run_arguments(ap):
+    """The options every script over the sweep takes: where the runs are, the analysis program."""
+    ap.add_argument("--runs", default="runs/sweep")
+    ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
+
+
 def load_json(path):
     with open(path) as f:
         return json.load(f)
@@ -249,8 +255,7 @@ def save(fig, path):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", default="runs/sweep")
-    ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
+    add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--series", default="ratio3", help="main series (default: ratio3)")
     ap.add_argument("--convention-series", default="convention")

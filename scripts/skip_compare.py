@@ -76,10 +76,9 @@ def mean_err(values):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", default="runs/sweep")
+    rp.add_run_arguments(ap)
     ap.add_argument("--step-series", default="convention_ratio3")
     ap.add_argument("--skip-series", default="skip_check")
-    ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
     ap.add_argument("--json", help="write the comparison here")
     args = ap.parse_args(argv)
     result = []

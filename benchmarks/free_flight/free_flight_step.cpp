@@ -9,23 +9,14 @@
 #include <cstdlib>
 #include <vector>
 
-#include <granular/granular.hpp>
-#include <granular/setup/slab_packing.hpp>
-#include <granular/setup/state_point.hpp>
+#include "paper_slab.hpp"
 
 using namespace granular;
-using sim_t = simulation<scene<hertz_mindlin, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>>;
+using paper_slab::sim_t;
 
 namespace {
 sim_t make(const particle_store<true>& p, real L, bool skip, bool audit) {
-  const run_settings settings{.dt = 4e-7, .profile = true, .wall_lever_full_radius = true, .skip_free_flight = skip,
-                              .audit_free_flight = audit};
-  periodic_xy slab_box;
-  slab_box.length = vec3(L, L, 0);
-  const std::vector<material> glass(2);
-  return sim_t(p, material_pair_table<hertz_mindlin>(glass, convention::lammps_2021),
-               material_wall_table<hertz_mindlin>(glass, material{}, convention::lammps_2021),
-               make_slab(3.5e-3, sinusoidal_motion::paper(0.31e-3, 890)), slab_box, verlet_list(2e-4), settings);
+  return paper_slab::make(p, L, run_settings{.profile = true, .skip_free_flight = skip, .audit_free_flight = audit});
 }
 } // namespace
 
@@ -33,9 +24,7 @@ int main(int argc, char** argv) {
   const real L = 0.05, phil = argc > 1 ? std::atof(argv[1]) : 0.2, phis = argc > 2 ? std::atof(argv[2]) : 1.0;
   const long steps = argc > 3 ? std::atol(argv[3]) : 50000;
   const bool audit = argc > 4 && std::atoi(argv[4]) == 1;
-  particle_store<true> p;
-  pack_slab(p, {{count_from_fraction(phil, L, 3e-3), 3e-3, 0.0}, {count_from_fraction(phis, L, 1e-3), 1e-3, 0.0}}, L, 3.5e-3,
-            1000.0, initial_layout::random, 1);
+  const auto p = paper_slab::mixture(L, phil, phis, 1);
   auto warm = make(p, L, false, false);
   warm.run(125000); // 0.05 s of shaking on the step path
   double ns[2] = {0, 0};
