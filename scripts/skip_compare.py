@@ -9,11 +9,17 @@ and runs/sweep/seeds_<path>/<point>_s<seed>) the mean and its standard error fol
 difference skip - step is reported in units of the combined error.
 
     python3 scripts/skip_compare.py [--runs runs/sweep] [--analyse build/.../structure_analysis]
+
+A series whose point names are <point>_<step|skip>_s<seed> (workflow/series/skip_check.yaml,
+run with `snakemake -c2 all_skip_check`) is compared with --series NAME instead: its runs of
+each point are grouped by path.
 """
 import argparse
+import functools
 import json
 import math
 import os
+import re
 import statistics
 import sys
 
@@ -33,6 +39,7 @@ def series_window(path, t0, t1):
     return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
 
 
+@functools.lru_cache(maxsize=None)
 def windows(folder, analyse, t0=3.0, t1=5.0):
     """Observables of each 1 s window of [t0, t1]."""
     s = rp.load_json(os.path.join(folder, "summary.json"))
@@ -69,6 +76,17 @@ def runs_of(runs, series, seeds_series, point):
     return [f for f in out if os.path.exists(os.path.join(f, "summary.json"))]
 
 
+def paired_series(runs, series):
+    """{point: {"step": [folders], "skip": [folders]}} of a series named <point>_<path>_s<seed>."""
+    out = {}
+    base = os.path.join(runs, series)
+    for n in sorted(os.listdir(base)) if os.path.isdir(base) else []:
+        m = re.fullmatch(r"(.+)_(step|skip)_s(\d+)", n)
+        if m and os.path.exists(os.path.join(base, n, "summary.json")):
+            out.setdefault(m.group(1), {"step": [], "skip": []})[m.group(2)].append(os.path.join(base, n))
+    return out
+
+
 def mean_err(values):
     m = statistics.fmean(values)
     return m, (statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan"))
@@ -79,12 +97,18 @@ def main(argv=None):
     rp.add_run_arguments(ap)
     ap.add_argument("--step-series", default="convention_ratio3")
     ap.add_argument("--skip-series", default="skip_check")
+    ap.add_argument("--series", help="a series of <point>_<step|skip>_s<seed> runs (replaces the two above)")
     ap.add_argument("--json", help="write the comparison here")
     args = ap.parse_args(argv)
     result = []
-    for point in sorted(os.listdir(os.path.join(args.runs, args.skip_series))):
-        step = runs_of(args.runs, args.step_series, "seeds_step", point)
-        skip = runs_of(args.runs, args.skip_series, "seeds_skip", point)
+    if args.series:
+        groups = paired_series(args.runs, args.series)
+    else:
+        groups = {point: {"step": runs_of(args.runs, args.step_series, "seeds_step", point),
+                          "skip": runs_of(args.runs, args.skip_series, "seeds_skip", point)}
+                  for point in sorted(os.listdir(os.path.join(args.runs, args.skip_series)))}
+    for point, g in groups.items():
+        step, skip = g["step"], g["skip"]
         if not step or not skip:
             continue
         cost = {m: [rp.load_json(os.path.join(f, "summary.json")) for f in fs] for m, fs in (("step", step), ("skip", skip))}
@@ -99,7 +123,9 @@ def main(argv=None):
             (a, ea), (b, eb) = mean_err([run_value(f, args.analyse, key) for f in step]), \
                 mean_err([run_value(f, args.analyse, key) for f in skip])
             z = (b - a) / math.hypot(ea, eb) if (ea > 0 or eb > 0) else float("nan")
-            rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z)
+            rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z,
+                             step_values=[run_value(f, args.analyse, key) for f in step],
+                             skip_values=[run_value(f, args.analyse, key) for f in skip])
             print(f"| {label} | {a:.4g} +- {ea:.2g} | {b:.4g} +- {eb:.2g} | {z:+.2f} |")
         result.append(dict(point=point, step_runs=len(step), skip_runs=len(skip), observables=rows))
     if args.json:

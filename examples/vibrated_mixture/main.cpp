@@ -31,6 +31,7 @@
 #include <granular/io/run_directory.hpp>
 #include <granular/observe/granular_temperature.hpp>
 #include <granular/observe/progress_report.hpp>
+#include <granular/setup/initial_velocities.hpp>
 #include <granular/setup/slab_packing.hpp>
 
 #include "run_config.hpp"
@@ -69,6 +70,8 @@ slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bo
   if (c.wall_motion != "sin" && c.wall_motion != "lammps-wiggle") fail("wall-motion '" + c.wall_motion + "' is not sin|lammps-wiggle");
   if (c.init != "random" && c.init != "separated") fail("init '" + c.init + "' is not random|separated");
   if (c.free_flight != "step" && c.free_flight != "skip") fail("free-flight '" + c.free_flight + "' is not step|skip");
+  if (!(c.init_speed >= 0 && c.init_speed < 10)) fail("init-speed = " + detail::num(c.init_speed) + " outside [0, 10) m/s");
+  if (c.init_speed > 0 && !c.init_from.empty()) fail("init-speed = " + detail::num(c.init_speed) + " with --init-from: the data file gives the velocities (allowed: 0)");
   const slab_counts n = validate_state_point(state_point(c), warnings);
   check_time_step(c.dt, material_of(c), convention_of(c), c.d_small * (1 - c.size_spread), 2 * c.amplitude * c.omega, warnings, unsafe_dt);
   return n;
@@ -106,6 +109,7 @@ particle_store<true> initial_particles(run_config& c, const slab_counts& n, bool
   } else {
     pack_slab(p, {{n.large, c.d_large, c.size_spread}, {n.small, c.d_small, c.size_spread}}, c.L, c.H, c.rho,
               c.init == "separated" ? initial_layout::separated : initial_layout::random, c.seed);
+    draw_initial_velocities(p, c.init_speed, c.seed);
   }
   return p;
 }

@@ -41,6 +41,7 @@ struct run_config {
   bool audit = false;               ///< with skip: check every sleeper at every step
   std::int64_t thread_probe_steps = 2000; ///< steps of the probe that decides whether the threads pay (0: trust --threads)
   std::string init = "random";
+  double init_speed = 0;            ///< rms of each initial velocity component [m/s] (0: at rest)
   std::string init_from;
   std::string out = "run";
 };
@@ -53,7 +54,7 @@ inline void to_json(nlohmann::json& j, const run_config& c) {
                      {"dt", c.dt}, {"dt_auto", c.dt_auto}, {"dt_tolerance", c.dt_tolerance}, {"dt_reason", c.dt_reason}, {"t_end", c.t_end}, {"t_sample", c.t_sample}, {"sample_every", c.sample_every},
                      {"dump_every", c.dump_every}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
                      {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"init", c.init},
-                     {"init_from", c.init_from}, {"out", c.out}};
+                     {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out}};
 }
 
 inline void from_json(const nlohmann::json& j, run_config& c) {
@@ -66,7 +67,7 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   get("t_end", c.t_end); get("t_sample", c.t_sample); get("sample_every", c.sample_every);
   get("dump_every", c.dump_every); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
   get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit); get("init", c.init);
-  get("init_from", c.init_from); get("out", c.out);
+  get("init_speed", c.init_speed); get("init_from", c.init_from); get("out", c.out);
 }
 
 /// The command-line options of a run (every one also settable from --config FILE).
@@ -104,6 +105,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   app.add_flag("--audit", c.audit, "with --free-flight skip: check at every step that no sleeper touches anything or leaves its skin");
   opt("--thread-probe-steps", c.thread_probe_steps, "with --threads > 1: steps of a probe on 1 and N threads; the run keeps N only if clearly faster (0: no probe)");
   opt("--init", c.init, "random | separated");
+  opt("--init-speed", c.init_speed, "rms of each initial velocity component [m/s], normal draws from the seed, no net drift (0: at rest)");
   app.add_option("--init-from", c.init_from, "start from a LAMMPS data file (atom_style sphere)");
   opt("--out", c.out, "output directory");
 }

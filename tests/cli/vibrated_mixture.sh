@@ -87,6 +87,8 @@ refuse rcp 'above random close packing' --phi-small 6
 refuse big_dt 'dt = 5e-06 s is above the stability bound' --dt 5e-6
 refuse convention "convention .lammps. is not" --convention lammps
 refuse missing_file "cannot open LAMMPS data file" --init-from "$T/none.data"
+refuse neg_kick 'init-speed = -0.1 outside \[0, 10\) m/s' --init-speed -0.1
+refuse kick_with_data 'init-speed = 0.1 with --init-from' --init-speed 0.1 --init-from "$T/a/initial.data"
 head -n 100 "$T/a/initial.data" > "$T/trunc.data"
 refuse truncated_file "header says 814 atoms" --init-from "$T/trunc.data"
 "$V" --out "$T/w" "${SHORT[@]}" --phi-small 0.5 2>"$T/w.err"
@@ -100,6 +102,28 @@ check "[ $rc -eq 3 ] && grep -qE 'stopped: .* at step [0-9]+, particle [0-9]+' '
 # 8. Start from a LAMMPS data file: the same state and the same trajectory.
 "$V" --out "$T/d" "${SHORT[@]}" --init-from "$T/a/initial.data" 2>/dev/null
 check "cmp -s '$T/a/initial.data' '$T/d/initial.data' && cmp -s '$T/a/dump.lammpstrj' '$T/d/dump.lammpstrj'" "data-file start differs"
+
+# 8b. --init-speed: the same positions as the start at rest, velocities of the asked spread, no drift.
+"$V" --out "$T/k" "${SHORT[@]}" --init-speed 0.05 2>/dev/null
+check "$PY - '$T/a/initial.data' '$T/k/initial.data' <<'PYEOF'
+import sys, statistics
+def sections(p):
+    lines = open(p).read().split('\n')
+    def block(name):
+        i = lines.index(name) + 2
+        rows = []
+        while i < len(lines) and lines[i].strip():
+            rows.append([float(w) for w in lines[i].split()]); i += 1
+        return rows
+    return block('Atoms # sphere'), block('Velocities')
+(a_atoms, a_vel), (k_atoms, k_vel) = sections(sys.argv[1]), sections(sys.argv[2])
+assert a_atoms == k_atoms, 'positions changed'
+assert all(v[1:4] == [0, 0, 0] for v in a_vel)
+for c in (1, 2, 3):
+    comp = [v[c] for v in k_vel]
+    assert abs(statistics.fmean(comp)) < 1e-12, 'net drift'
+    assert 0.045 < statistics.pstdev(comp) < 0.055, statistics.pstdev(comp)
+PYEOF" "--init-speed start wrong"
 
 # 9. A config file sets options (CLI11, INI/TOML).
 printf 'phi-small = 0.9\nseed = 3\nt-end = 0.003\nt-sample = 0.001\nsample-every = 1000\n' > "$T/run.ini"
