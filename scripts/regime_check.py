@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Frozen, fluid or drifting? The paper's regime limits (Nakai & Yoshii, Sec. 2) and the
+one-size control, judged from a run's dump and series:
+
+- horizontal temperature T_h per species in windows of the run (series.csv);
+- xy displacements from the first dump frame, unwrapped frame to frame (minimum image), split
+  into the collective drift D(t) (the mean displacement of all spheres) and the rms displacement
+  relative to it, per species: a horizontal absorbing state has T_h -> 0 and relative
+  displacements that stop growing; a collective drift has |D| growing while the relative
+  displacements stay small (the configuration "remains almost unchanged"); a fluid has relative
+  displacements that keep growing.
+
+    python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--csv out.csv] [--markdown out.md]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+
+def dump_frames(path):
+    """Yields (timestep, box lengths (lx, ly), type array, xy array) per frame of a text dump."""
+    with open(path) as f:
+        while True:
+            line = f.readline()
+            if not line:
+                return
+            if not line.startswith("ITEM: TIMESTEP"):
+                continue
+            step = int(f.readline())
+            f.readline()
+            n = int(f.readline())
+            f.readline()
+            box = [tuple(float(v) for v in f.readline().split()[:2]) for _ in range(3)]
+            cols = f.readline().split()[2:]
+            rows = np.array([f.readline().split() for _ in range(n)], dtype=float)
+            if len(rows) != n:
+                return  # a truncated last frame
+            c = {k: i for i, k in enumerate(cols)}
+            order = np.argsort(rows[:, c["id"]])
+            rows = rows[order]
+            yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), rows[:, c["type"]].astype(int), \
+                rows[:, [c["x"], c["y"]]]
+
+
+def displacements(dump, dt):
+    """Times, collective drift |D| and rms relative xy displacement per type, from the first frame."""
+    out = []
+    first = prev = unwrapped = None
+    for step, (lx, ly), types, xy in dump_frames(dump):
+        if first is None:
+            first, prev, unwrapped = xy.copy(), xy.copy(), xy.copy()
+        else:
+            d = xy - prev
+            d[:, 0] -= lx * np.round(d[:, 0] / lx)
+            d[:, 1] -= ly * np.round(d[:, 1] / ly)
+            unwrapped += d
+            prev = xy.copy()
+        u = unwrapped - first
+        drift = u.mean(axis=0)
+        rel = u - drift
+        rec = {"t": step * dt, "drift": float(np.hypot(*drift))}
+        for t in sorted(set(types.tolist())):
+            sel = types == t
+            rec[f"rms_rel_{t}"] = float(np.sqrt((rel[sel] ** 2).sum(axis=1).mean()))
+        out.append(rec)
+    return out
+
+
+def start_displacement(folder, dump):
+    """rms xy displacement (minimum image) of the large spheres (type 1) from the start
+    (initial.data) to the first dump frame: what moved before the dumps began."""
+    lines = open(os.path.join(folder, "initial.data")).read().split("\n")
+    i = lines.index("Atoms # sphere") + 2
+    start = {}
+    while i < len(lines) and lines[i].strip():
+        w = lines[i].split()
+        start[int(w[0])] = (int(w[1]), float(w[4]), float(w[5]))
+        i += 1
+    step, (lx, ly), types, xy = next(dump_frames(dump))
+    ids = sorted(start)
+    a = np.array([[start[k][1], start[k][2]] for k in ids])
+    d = xy - a
+    d[:, 0] -= lx * np.round(d[:, 0] / lx)
+    d[:, 1] -= ly * np.round(d[:, 1] / ly)
+    sel = np.array([start[k][0] == 1 for k in ids])
+    return float(np.sqrt((d[sel] ** 2).sum(axis=1).mean())) if sel.any() else float("nan")
+
+
+def series_windows(path, edges):
+    """Means of T_h_large, T_h_small, contacts_per_particle over [edges[k], edges[k+1])."""
+    rows = list(csv.DictReader(open(path)))
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = [r for r in rows if a - 1e-12 <= float(r["time"]) < b - 1e-12] or \
+              [r for r in rows if a - 1e-12 <= float(r["time"]) <= b + 1e-12]
+        mean = lambda k: sum(float(r[k]) for r in sel) / len(sel) if sel else float("nan")  # noqa: E731
+        out.append({"window": f"{a:g}-{b:g}", "T_h_large": mean("T_h_large"), "T_h_small": mean("T_h_small"),
+                    "contacts_per_particle": mean("contacts_per_particle")})
+    return out
+
+
+def verdict(disp, wins, d_large):
+    """frozen / drifting / fluid, from the last half of the run (docs/reproduction.md)."""
+    if len(disp) < 3:
+        return "too few frames"
+    half = disp[len(disp) // 2]
+    last = disp[-1]
+    grow = {k: last[k] - half[k] for k in last if k.startswith("rms_rel_")}
+    moving = any(g > 0.05 * d_large for g in grow.values())
+    th = wins[-1]["T_h_large"]
+    if not moving and (th != th or th < 1e-12 or all(g < 1e-9 for g in grow.values())):
+        return "frozen (horizontal absorbing state)"
+    if last["drift"] - half["drift"] > 0.5 * d_large and not moving:
+        return "collective drift, configuration unchanged"
+    return "fluid (relative displacements keep growing)"
+
+
+def check(folder):
+    s = json.load(open(os.path.join(folder, "summary.json")))
+    p = s["parameters"]
+    dt, t_end = float(p["dt"]), float(s["time"])
+    disp = displacements(os.path.join(folder, "dump.lammpstrj"), dt)
+    n = 4
+    t0 = disp[0]["t"] if disp else float(p["t_sample"])
+    edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
+    wins = series_windows(os.path.join(folder, "series.csv"), edges)
+    at = lambda t: min(disp, key=lambda r: abs(r["t"] - t))  # noqa: E731
+    return {"run": os.path.basename(os.path.normpath(folder)), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
+            "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
+            "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
+            "start_displacement_large": start_displacement(folder, os.path.join(folder, "dump.lammpstrj")),
+            "verdict": verdict(disp, wins, float(p["d_large"]))}
+
+
+def markdown(results):
+    out = ["| run | (phi_l, phi_s) | kick [m/s] | T_h large per quarter [m^2/s^2] | T_h small per quarter | "
+           "large spheres: rms xy displacement from the start to the first frame [mm] | "
+           "rms relative xy displacement of the large spheres from the first frame, at the quarter ends [mm] | collective drift at the end [mm] | verdict |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        th_l = ", ".join(f"{w['T_h_large']:.2g}" for w in r["windows"])
+        th_s = ", ".join(f"{w['T_h_small']:.2g}" for w in r["windows"]) if r["N_s"] else "-"
+        dl = ", ".join(f"{1e3 * d.get('rms_rel_1', float('nan')):.3g}" for d in r["displacement"])
+        out.append(f"| {r['run']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['init_speed']:g} | {th_l} | {th_s} | "
+                   f"{1e3 * r['start_displacement_large']:.3g} | {dl} | "
+                   f"{1e3 * r['displacement'][-1]['drift']:.3g} | {r['verdict']} |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", help="run directories (summary.json, series.csv, dump.lammpstrj)")
+    ap.add_argument("--json", help="write the full results here")
+    ap.add_argument("--markdown", help="write the table here")
+    args = ap.parse_args(argv)
+    results = []
+    for folder in args.runs:
+        if not os.path.exists(os.path.join(folder, "summary.json")):
+            print(f"regime_check: {folder}: no summary.json (not a finished run)", file=sys.stderr)
+            return 2
+        results.append(check(folder))
+    table = markdown(results)
+    print(table)
+    if args.markdown:
+        open(args.markdown, "w").write(table)
+    if args.json:
+        json.dump(results, open(args.json, "w"), indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

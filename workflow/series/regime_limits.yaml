@@ -1,0 +1,13 @@
+# The paper's regime limits (issue: the paper at its own protocol, item 7). Nakai & Yoshii keep
+# to phi_l + phi_s >= 1 (below it "prolonged computations can result in a complete absorbing state
+# with respect to horizontal motions") and phi3D_l + phi3D_s < 0.5 (above it "all particles jam
+# and drift collectively ... the initial configuration also remains almost unchanged"), with
+# phi3D = phi2D * (2/3) d / H. Two points below phi_2D = 1 at phi_l = 0.2 (totals 0.6 and 0.8;
+# phi_3D 0.19 and 0.23) and one above phi_3D = 0.5 at phi_l = 0.55 (phi_s = 1.2: phi_3D = 0.543).
+# Ratio 3, L = 50 mm, Gamma = 25, lammps-2021 as the ratio3 series; the program warns outside the
+# regime. Judged by scripts/regime_check.py (horizontal temperatures and displacements in time).
+description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 5 s"
+points:
+  - {phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 10.0}
+  - {phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 10.0}
+  - {phi_large: 0.55, phi_small: 1.2, d_small: 0.001}
