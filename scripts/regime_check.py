@@ -6,11 +6,13 @@ one-size control, judged from a run's dump and series:
 - xy displacements from the first dump frame, unwrapped frame to frame (minimum image), split
   into the collective drift D(t) (the mean displacement of all spheres) and the rms displacement
   relative to it, per species: a horizontal absorbing state has T_h -> 0 and relative
-  displacements that stop growing; a collective drift has |D| growing while the relative
-  displacements stay small (the configuration "remains almost unchanged"); a fluid has relative
-  displacements that keep growing.
+  displacements that stop growing; an arrested state keeps T_h > 0 but its relative
+  displacements stop growing (the spheres rattle in place); a collective drift has D moving
+  while the relative displacements stay small (the configuration "remains almost unchanged");
+  a fluid has relative displacements that keep growing (by more than 5% of d_l over the second
+  half of the dumps).
 
-    python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--csv out.csv] [--markdown out.md]
+    python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
 """
 import argparse
 import csv
@@ -37,9 +39,10 @@ def dump_frames(path):
             f.readline()
             box = [tuple(float(v) for v in f.readline().split()[:2]) for _ in range(3)]
             cols = f.readline().split()[2:]
-            rows = np.array([f.readline().split() for _ in range(n)], dtype=float)
-            if len(rows) != n:
+            lines = [f.readline().split() for _ in range(n)]
+            if len(lines) != n or any(len(w) != len(cols) for w in lines):
                 return  # a truncated last frame
+            rows = np.array(lines, dtype=float)
             c = {k: i for i, k in enumerate(cols)}
             order = np.argsort(rows[:, c["id"]])
             rows = rows[order]
@@ -63,7 +66,7 @@ def displacements(dump, dt):
         u = unwrapped - first
         drift = u.mean(axis=0)
         rel = u - drift
-        rec = {"t": step * dt, "drift": float(np.hypot(*drift))}
+        rec = {"t": step * dt, "drift": float(np.hypot(*drift)), "drift_xy": drift.copy()}
         for t in sorted(set(types.tolist())):
             sel = types == t
             rec[f"rms_rel_{t}"] = float(np.sqrt((rel[sel] ** 2).sum(axis=1).mean()))
@@ -81,7 +84,10 @@ def start_displacement(folder, dump):
         w = lines[i].split()
         start[int(w[0])] = (int(w[1]), float(w[4]), float(w[5]))
         i += 1
-    step, (lx, ly), types, xy = next(dump_frames(dump))
+    frame = next(dump_frames(dump), None)
+    if frame is None:
+        return float("nan")
+    step, (lx, ly), types, xy = frame
     ids = sorted(start)
     a = np.array([[start[k][1], start[k][2]] for k in ids])
     d = xy - a
@@ -113,11 +119,13 @@ def verdict(disp, wins, d_large):
     grow = {k: last[k] - half[k] for k in last if k.startswith("rms_rel_")}
     moving = any(g > 0.05 * d_large for g in grow.values())
     th = wins[-1]["T_h_large"]
-    if not moving and (th != th or th < 1e-12 or all(g < 1e-9 for g in grow.values())):
+    if moving:
+        return "fluid (relative displacements keep growing)"
+    if th != th or th < 1e-12 or all(g < 1e-9 for g in grow.values()):
         return "frozen (horizontal absorbing state)"
-    if last["drift"] - half["drift"] > 0.5 * d_large and not moving:
+    if float(np.hypot(*(last["drift_xy"] - half["drift_xy"]))) > 0.5 * d_large:
         return "collective drift, configuration unchanged"
-    return "fluid (relative displacements keep growing)"
+    return "arrested (T_h > 0, relative displacements grow by less than 5% of d_l)"
 
 
 def check(folder):
@@ -129,7 +137,7 @@ def check(folder):
     t0 = disp[0]["t"] if disp else float(p["t_sample"])
     edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
     wins = series_windows(os.path.join(folder, "series.csv"), edges)
-    at = lambda t: min(disp, key=lambda r: abs(r["t"] - t))  # noqa: E731
+    at = lambda t: min(disp, key=lambda r: abs(r["t"] - t)) if disp else {"drift": float("nan")}  # noqa: E731
     return {"run": os.path.basename(os.path.normpath(folder)), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
             "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
@@ -139,13 +147,13 @@ def check(folder):
 
 def markdown(results):
     out = ["| run | (phi_l, phi_s) | kick [m/s] | T_h large per quarter [m^2/s^2] | T_h small per quarter | "
-           "large spheres: rms xy displacement from the start to the first frame [mm] | "
-           "rms relative xy displacement of the large spheres from the first frame, at the quarter ends [mm] | collective drift at the end [mm] | verdict |",
+           "large spheres: rms xy displacement from the start to the first frame (nearest image, a lower bound) [mm] | "
+           "rms relative xy displacement of the large spheres from the first frame, at the end of each quarter [mm] | collective drift at the end [mm] | verdict |",
            "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         th_l = ", ".join(f"{w['T_h_large']:.2g}" for w in r["windows"])
         th_s = ", ".join(f"{w['T_h_small']:.2g}" for w in r["windows"]) if r["N_s"] else "-"
-        dl = ", ".join(f"{1e3 * d.get('rms_rel_1', float('nan')):.3g}" for d in r["displacement"])
+        dl = ", ".join(f"{1e3 * d.get('rms_rel_1', float('nan')):.3g}" for d in r["displacement"][1:])
         out.append(f"| {r['run']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['init_speed']:g} | {th_l} | {th_s} | "
                    f"{1e3 * r['start_displacement_large']:.3g} | {dl} | "
                    f"{1e3 * r['displacement'][-1]['drift']:.3g} | {r['verdict']} |")
@@ -169,7 +177,7 @@ def main(argv=None):
     if args.markdown:
         open(args.markdown, "w").write(table)
     if args.json:
-        json.dump(results, open(args.json, "w"), indent=1)
+        json.dump(results, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
     return 0
 
 

@@ -6,7 +6,7 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
 
     results.csv        one row per point: parameters, counts, cost (wall seconds, ns per
                        particle-step), temperatures and contacts, Psi6 (mean, error, 1/sqrt(N_l)
-                       floor), the local order <|psi6_i|>, g(R) contact peak and the largest peak
+                       floor, the patch null's 95th percentile where the analysis has it), the local order <|psi6_i|>, g(R) contact peak and the largest peak
                        beyond contact, S(k) maximum
     windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
                        (structure_analysis --from/--to over the same dump; convergence evidence)
@@ -214,7 +214,7 @@ def point_record(series, folder, analyse):
            "analysis_from": t_from, "frames": a["frames"], "wall_seconds": s["wall_seconds"],
            "ns_per_particle_step": s["ns_per_particle_step"],
            "psi6": a["psi6"]["mean"], "psi6_err": a["psi6"]["stderr"], "psi6_floor": a["psi6"]["floor"],
-           "psi6_null_p95": a["psi6"].get("patch_null", {}).get("p95", float("nan")),
+           "psi6_null_p95": (a["psi6"].get("patch_null") or {}).get("p95", float("nan")),
            "psi6_local": local.get("mean", float("nan")), "psi6_local_err": local.get("stderr", float("nan")),
            "S_max": a["sk"]["peak"]["S"], "k_max_d": math.hypot(a["sk"]["peak"]["kx"], a["sk"]["peak"]["ky"]),
            "voronoi_mean_neighbors": a["voronoi"]["mean_neighbors_last_frame"]}
@@ -420,10 +420,10 @@ def main(argv=None):
         ps = [r["phi_s"] for r in rs]
         axes[0].errorbar(ps, [r["psi6"] for r in rs], yerr=[r["psi6_err"] for r in rs], marker="o", ms=4,
                          capsize=3, color=c, label=rf"$\phi_l = {phi_l:g}$")
-        axes[0].plot(ps, [r["psi6_null_p95"] for r in rs], ls="--", lw=0.8, color=c)
+        axes[0].plot(ps, [null_line(r) for r in rs], ls="--", lw=0.8, color=c)
         axes[1].errorbar(ps, [r["psi6_local"] for r in rs], yerr=[r["psi6_local_err"] for r in rs], marker="o",
                          ms=4, capsize=3, color=c, label=rf"$\phi_l = {phi_l:g}$")
-    axes[0].plot([], [], color="0.4", ls="--", lw=0.8, label="patch null, 95th percentile")
+    axes[0].plot([], [], color="0.4", ls="--", lw=0.8, label="patch null p95 (or $1/\\sqrt{N_l}$ where absent)")
     axes[0].set_ylabel(r"global $\Psi_6$")
     axes[1].set_ylabel(r"local $\langle |\psi_{6,i}| \rangle$")
     for ax in axes:
@@ -463,6 +463,18 @@ def main(argv=None):
     return 0
 
 
+def null_line(r):
+    """The reference line of Psi6: the patch null's 95th percentile, else the 1/sqrt(N_l) floor
+    (analyses made before structure_analysis had the nulls)."""
+    v = r.get("psi6_null_p95", float("nan"))
+    return v if v == v else r["psi6_floor"]
+
+
+def null_text(r):
+    v = r.get("psi6_null_p95", float("nan"))
+    return f"{v:.3f}" if v == v else f"{r['psi6_floor']:.3f} (floor)"
+
+
 def fmt_pm(v, e, digits=3):
     if v != v:
         return "n/a"
@@ -471,13 +483,13 @@ def fmt_pm(v, e, digits=3):
 
 def write_tables(path, records, wrows, crow, args):
     out = ["## State points (analysis window: the last 2 s, or 1-3 s for 3 s runs)", "",
-           "| series | (phi_l, phi_s) | N_l + N_s | t_end [s] | wall [min] | ns/particle-step | Psi6 | null p95 | "
+           "| series | (phi_l, phi_s) | N_l + N_s | t_end [s] | wall [min] | ns/particle-step | Psi6 | null p95 (or floor) | "
            "local <psi6> | g contact peak | outer peak (R/d_l) | l-l contacts per large | S_max |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in records:
         out.append(f"| {r['series']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['N_l']} + {r['N_s']} | {r['t_end']:g} | "
                    f"{r['wall_seconds'] / 60:.1f} | {r['ns_per_particle_step']:.1f} | "
-                   f"{fmt_pm(r['psi6'], r['psi6_err'])} | {r['psi6_null_p95']:.3f} | "
+                   f"{fmt_pm(r['psi6'], r['psi6_err'])} | {null_text(r)} | "
                    f"{fmt_pm(r['psi6_local'], r['psi6_local_err'])} | {r['g_contact']:.2f} | "
                    f"{r['g_outer']:.2f} ({r['R_outer']:.2f}) | {r['ll_contacts']:.3f} | {r['S_max']:.1f} |")
     out += ["", "## Successive windows (convergence)", "",

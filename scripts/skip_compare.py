@@ -1,18 +1,15 @@
 #!/usr/bin/env python3
-"""Skipping free flight against stepping over 5 s: the same points, seed, start and options
-(the series convention_ratio3, physical convention), once with --free-flight step (that
-series) and once with --free-flight skip (runs/sweep/skip_check/<point>, made with the options
-of the step run plus --free-flight skip). The trajectories part (chaos), so the comparison is
+"""Skipping free flight against stepping: the same points, seeds, starts and options, once with
+--free-flight step and once with --free-flight skip, as the runs of a series whose point names
+are <point>_<step|skip>_s<seed> (workflow/series/skip_check.yaml, `snakemake -c2
+all_skip_check`; runs/sweep/skip_check/). The trajectories part (chaos), so the comparison is
 statistical: each observable is measured in the 1 s windows of the analysis interval (3-5 s)
-of each run and averaged into the run's value; over the seeds of each path (the series' run
-and runs/sweep/seeds_<path>/<point>_s<seed>) the mean and its standard error follow, and the
-difference skip - step is reported in units of the combined error.
+of each run and averaged into the run's value; over the seeds of each path the mean and its
+standard error follow, and the difference skip - step is reported in units of the combined
+error. Only the runs of the series are pooled (seeds 1-5 of an earlier session are quoted in
+docs/free-flight.md, not read here).
 
-    python3 scripts/skip_compare.py [--runs runs/sweep] [--analyse build/.../structure_analysis]
-
-A series whose point names are <point>_<step|skip>_s<seed> (workflow/series/skip_check.yaml,
-run with `snakemake -c2 all_skip_check`) is compared with --series NAME instead: its runs of
-each point are grouped by path.
+    python3 scripts/skip_compare.py [--runs runs/sweep] [--series skip_check] [--analyse build/.../structure_analysis]
 """
 import argparse
 import functools
@@ -66,16 +63,6 @@ def run_value(folder, analyse, key):
     return statistics.fmean(w[key] for w in windows(folder, analyse))
 
 
-def runs_of(runs, series, seeds_series, point):
-    """The first seed's run (the series) and the further seeds (<point>_s<seed>)."""
-    out = [os.path.join(runs, series, point)]
-    base = os.path.join(runs, seeds_series)
-    if os.path.isdir(base):
-        out += [os.path.join(base, n) for n in sorted(os.listdir(base)) if n.startswith(point + "_s") and
-                os.path.exists(os.path.join(base, n, "summary.json"))]
-    return [f for f in out if os.path.exists(os.path.join(f, "summary.json"))]
-
-
 def paired_series(runs, series):
     """{point: {"step": [folders], "skip": [folders]}} of a series named <point>_<path>_s<seed>."""
     out = {}
@@ -95,18 +82,15 @@ def mean_err(values):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     rp.add_run_arguments(ap)
-    ap.add_argument("--step-series", default="convention_ratio3")
-    ap.add_argument("--skip-series", default="skip_check")
-    ap.add_argument("--series", help="a series of <point>_<step|skip>_s<seed> runs (replaces the two above)")
+    ap.add_argument("--series", default="skip_check", help="a series of <point>_<step|skip>_s<seed> runs")
     ap.add_argument("--json", help="write the comparison here")
     args = ap.parse_args(argv)
     result = []
-    if args.series:
-        groups = paired_series(args.runs, args.series)
-    else:
-        groups = {point: {"step": runs_of(args.runs, args.step_series, "seeds_step", point),
-                          "skip": runs_of(args.runs, args.skip_series, "seeds_skip", point)}
-                  for point in sorted(os.listdir(os.path.join(args.runs, args.skip_series)))}
+    groups = paired_series(args.runs, args.series)
+    if not any(g["step"] and g["skip"] for g in groups.values()):
+        print(f"skip_compare: no finished step and skip runs named <point>_<step|skip>_s<seed> in "
+              f"{os.path.join(args.runs, args.series)}", file=sys.stderr)
+        return 2
     for point, g in groups.items():
         step, skip = g["step"], g["skip"]
         if not step or not skip:
@@ -130,7 +114,8 @@ def main(argv=None):
         result.append(dict(point=point, step_runs=len(step), skip_runs=len(skip), observables=rows))
     if args.json:
         json.dump(result, open(args.json, "w"), indent=1)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

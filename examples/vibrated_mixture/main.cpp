@@ -53,6 +53,11 @@ slab_state_point state_point(const run_config& c) {
 material material_of(const run_config& c) { return {c.E, c.nu, c.e, c.mu, c.rho}; }
 convention convention_of(const run_config& c) { return parse_convention(c.convention).value_or(convention::lammps_2021); }
 
+/// The fastest impact the time step must resolve: the walls' peak relative speed 2 A Omega, or
+/// what --init-speed V gives two spheres (relative velocity normal with sigma sqrt(2) V per
+/// component: its magnitude exceeds 6 V with probability below 1e-3).
+double impact_speed(const run_config& c) { return std::max(2 * c.amplitude * c.omega, 6 * c.init_speed); }
+
 /// The checks of the run's own options; the state point and the time step go to the library.
 slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bool unsafe_dt) {
   auto fail = [](const std::string& m) { throw invalid_parameter(m); };
@@ -73,7 +78,7 @@ slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bo
   if (!(c.init_speed >= 0 && c.init_speed < 10)) fail("init-speed = " + detail::num(c.init_speed) + " outside [0, 10) m/s");
   if (c.init_speed > 0 && !c.init_from.empty()) fail("init-speed = " + detail::num(c.init_speed) + " with --init-from: the data file gives the velocities (allowed: 0)");
   const slab_counts n = validate_state_point(state_point(c), warnings);
-  check_time_step(c.dt, material_of(c), convention_of(c), c.d_small * (1 - c.size_spread), 2 * c.amplitude * c.omega, warnings, unsafe_dt);
+  check_time_step(c.dt, material_of(c), convention_of(c), c.d_small * (1 - c.size_spread), impact_speed(c), warnings, unsafe_dt);
   return n;
 }
 
@@ -143,7 +148,7 @@ int main(int argc, char** argv) {
     else parse_dt(c, dt_text);
     if (c.dt_auto && !resuming) {
       const auto choice = choose_time_step(material_of(c), convention_of(c), c.d_small * (1 - c.size_spread),
-                                           std::max(2 * c.amplitude * c.omega, 0.5), c.dt_tolerance);
+                                           std::max(impact_speed(c), 0.5), c.dt_tolerance);
       std::tie(c.dt, c.dt_reason) = std::pair(choice.dt, choice.reason);
       std::cerr << "vibrated_mixture: --dt auto: " << choice.reason << '\n';
     }

@@ -103,7 +103,7 @@ check "[ $rc -eq 3 ] && grep -qE 'stopped: .* at step [0-9]+, particle [0-9]+' '
 "$V" --out "$T/d" "${SHORT[@]}" --init-from "$T/a/initial.data" 2>/dev/null
 check "cmp -s '$T/a/initial.data' '$T/d/initial.data' && cmp -s '$T/a/dump.lammpstrj' '$T/d/dump.lammpstrj'" "data-file start differs"
 
-# 8b. --init-speed: the same positions as the start at rest, velocities of the asked spread, no drift.
+# 8b. --init-speed: the same positions as the start at rest, velocities of the asked spread, no net momentum.
 "$V" --out "$T/k" "${SHORT[@]}" --init-speed 0.05 2>/dev/null
 check "$PY - '$T/a/initial.data' '$T/k/initial.data' <<'PYEOF'
 import sys, statistics
@@ -119,9 +119,13 @@ def sections(p):
 (a_atoms, a_vel), (k_atoms, k_vel) = sections(sys.argv[1]), sections(sys.argv[2])
 assert a_atoms == k_atoms, 'positions changed'
 assert all(v[1:4] == [0, 0, 0] for v in a_vel)
+raw = open(sys.argv[1]).read().split('Velocities')[1]
+assert '-0 ' not in raw and '-0\n' not in raw, 'a start at rest holds -0'
+mass = {a[0]: a[3] * a[2] ** 3 for a in k_atoms}  # density d^3, proportional to the mass
 for c in (1, 2, 3):
     comp = [v[c] for v in k_vel]
-    assert abs(statistics.fmean(comp)) < 1e-12, 'net drift'
+    p = sum(mass[v[0]] * v[c] for v in k_vel) / sum(mass[v[0]] * abs(v[c]) for v in k_vel)
+    assert abs(p) < 1e-9, 'net momentum'
     assert 0.045 < statistics.pstdev(comp) < 0.055, statistics.pstdev(comp)
 PYEOF" "--init-speed start wrong"
 

@@ -3,10 +3,10 @@
 # lammps-2021 as the ratio3 series. Where does hexagonal order appear without small spheres?
 # phi_l < 1 is outside the paper's regime (the program warns): the paper says that such a slab
 # falls into a horizontal absorbing state, and that a start without projected overlap never
-# moves in xy at all. Each point twice: from rest (the paper's start) and with a horizontal kick
-# of 0.2 m/s rms per component (--init-speed; ten times the large spheres' horizontal speed in
-# the mixtures), to see whether any horizontal motion survives. 10 s each (about 1.5 min on one
-# core), dumps every 0.1 s from 2 s on; analysis over the last 2 s
+# moves in xy at all. Each point twice: from rest (the paper's start) and with a kick of 0.2 m/s
+# rms in each of the three components (--init-speed; ten times the large spheres' horizontal
+# speed in the mixtures), to see whether any horizontal motion survives. 10 s each (2-3.5 min on
+# one core beside another run), dumps every 0.1 s from 2 s on; analysis over the last 2 s
 # (`snakemake -c2 all_one_size`; docs/reproduction.md, "The one-size control").
 description: "one size (3 mm only), phi_l 0.55-0.70, L = 50 mm, Gamma = 25, 10 s, at rest and kicked"
 defaults:
