@@ -7,8 +7,9 @@ one-size control, judged from a run's dump and series:
   into the collective drift D(t) (the mean displacement of all spheres) and the rms displacement
   relative to it, per species: a horizontal absorbing state has T_h -> 0 and relative
   displacements that stop growing; an arrested state keeps T_h > 0 but its relative
-  displacements stop growing (the spheres rattle in place); a collective drift has D moving
-  while the relative displacements stay small (the configuration "remains almost unchanged");
+  displacements stop growing (the spheres rattle in place); a jammed, collectively drifting state
+  is arrested with a drift |D| larger than half a large diameter and than twice the relative
+  displacements (the configuration "remains almost unchanged" while it moves as a whole);
   a fluid has relative displacements that keep growing (by more than 5% of d_l over the second
   half of the dumps).
 
@@ -123,8 +124,10 @@ def verdict(disp, wins, d_large):
         return "fluid (relative displacements keep growing)"
     if th != th or th < 1e-12 or all(g < 1e-9 for g in grow.values()):
         return "frozen (horizontal absorbing state)"
-    if float(np.hypot(*(last["drift_xy"] - half["drift_xy"]))) > 0.5 * d_large:
-        return "collective drift, configuration unchanged"
+    rel = max(v for k, v in last.items() if k.startswith("rms_rel_"))
+    if last["drift"] > 2 * rel and last["drift"] > 0.5 * d_large:
+        return (f"jammed, drifting collectively (drift {1e3 * last['drift']:.2g} mm against "
+                f"{1e3 * rel:.2g} mm relative)")
     return "arrested (T_h > 0, relative displacements grow by less than 5% of d_l)"
 
 

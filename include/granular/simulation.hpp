@@ -431,6 +431,7 @@ private:
   std::vector<free_flight_clearance> clearance_;
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> ff_pending_;
+  std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
 };
 
 } // namespace granular

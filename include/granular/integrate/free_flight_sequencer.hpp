@@ -41,6 +41,9 @@ struct free_flight_sequencer {
   /// pair prediction that reaches beyond the next refresh needs not be repeated at this one.
   static constexpr std::int64_t refresh_horizon = horizon / 2;
   static constexpr std::uint64_t audit_rows_every = 256; ///< at least; more for large N
+  /// Up to this many spheres the audit also counts the touching pairs among all pairs at every
+  /// step (N^2/2 tests) and compares with the pairs the pair pass evaluated.
+  static constexpr std::size_t audit_every_pair_max = 1024;
   static_assert(horizon + 2 < free_flight_schedule::wheel_size, "every event must fit on the schedule's wheel");
 
   static void run(Sim& s, std::int64_t steps) {
@@ -318,7 +321,10 @@ struct free_flight_sequencer {
 
   /// A sleeper may not touch anything (a missed contact) nor be beyond its skin (its refresh
   /// came late). Every few hundred steps, the rows against all pairs (a pair in range of its
-  /// references that no row holds is a missed pair) and the awake spheres' skins.
+  /// references that no row holds is a missed pair) and the awake spheres' skins. In scenes of
+  /// up to audit_every_pair_max spheres, at every step, the number of touching pairs among all
+  /// pairs must equal the number the pair pass evaluated: a touching pair of two awake spheres
+  /// left out of the pass (or one evaluated twice) is a missed contact too.
   static void audit(Sim& s) {
     auto& c = s.ff_.counters;
     ++c.audit_steps;
@@ -339,6 +345,20 @@ struct free_flight_sequencer {
         touching |= d.squaredNorm() < rs * rs;
       }
       c.audit_missed += touching;
+    }
+    if (n <= audit_every_pair_max) {
+      auto& x = s.audit_positions_;
+      x.resize(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = where(s, i);
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+          vec3 d = x[i] - x[j];
+          s.boundary_.minimum_image(d);
+          const real rs = s.p_.radius[i] + s.p_.radius[j];
+          touching += d.squaredNorm() < rs * rs;
+        }
+      c.audit_missed += touching != s.slots_[0].pairs.contacts;
     }
     // all pairs: about 16384 pair tests per step on average, at least every 256 steps
     const std::uint64_t every = std::max<std::uint64_t>(audit_rows_every, n * (n - 1) / 2 / 16384);
