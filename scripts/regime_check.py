@@ -24,31 +24,23 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "benchmarks", "lammps_scene"))
+import common  # noqa: E402
+
 
 def dump_frames(path):
-    """Yields (timestep, box lengths (lx, ly), type array, xy array) per frame of a text dump."""
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                return
-            if not line.startswith("ITEM: TIMESTEP"):
-                continue
-            step = int(f.readline())
-            f.readline()
-            n = int(f.readline())
-            f.readline()
-            box = [tuple(float(v) for v in f.readline().split()[:2]) for _ in range(3)]
-            cols = f.readline().split()[2:]
-            lines = [f.readline().split() for _ in range(n)]
-            if len(lines) != n or any(len(w) != len(cols) for w in lines):
-                return  # a truncated last frame
-            rows = np.array(lines, dtype=float)
-            c = {k: i for i, k in enumerate(cols)}
-            order = np.argsort(rows[:, c["id"]])
-            rows = rows[order]
-            yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), rows[:, c["type"]].astype(int), \
-                rows[:, [c["x"], c["y"]]]
+    """Yields (timestep, box lengths (lx, ly), type array, xy array) per frame of a text dump
+    (the reader of benchmarks/lammps_scene/common.py); a truncated last frame ends the frames."""
+    frames = common.read_dump(path)
+    while True:
+        try:
+            step, cols, box = next(frames)
+        except StopIteration:
+            return
+        except ValueError:  # a truncated last frame
+            return
+        yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), cols["type"].astype(int), \
+            np.column_stack([cols["x"], cols["y"]])
 
 
 def displacements(dump, dt):
