@@ -43,18 +43,24 @@ def dump_frames(path):
             np.column_stack([cols["x"], cols["y"]])
 
 
+def nearest_image(d, lx, ly):
+    """xy displacements d (rows) taken to their nearest periodic image, in place."""
+    d[:, 0] -= lx * np.round(d[:, 0] / lx)
+    d[:, 1] -= ly * np.round(d[:, 1] / ly)
+    return d
+
+
 def displacements(dump, dt):
-    """Times, collective drift |D| and rms relative xy displacement per type, from the first frame."""
+    """Times, collective drift |D| and rms relative xy displacement per type, from the first
+    frame; and the first frame itself (box lengths, xy), None for a dump without frames."""
     out = []
     first = prev = unwrapped = None
     for step, (lx, ly), types, xy in dump_frames(dump):
         if first is None:
             first, prev, unwrapped = xy.copy(), xy.copy(), xy.copy()
+            first_frame = ((lx, ly), xy.copy())
         else:
-            d = xy - prev
-            d[:, 0] -= lx * np.round(d[:, 0] / lx)
-            d[:, 1] -= ly * np.round(d[:, 1] / ly)
-            unwrapped += d
+            unwrapped += nearest_image(xy - prev, lx, ly)
             prev = xy.copy()
         u = unwrapped - first
         drift = u.mean(axis=0)
@@ -64,12 +70,13 @@ def displacements(dump, dt):
             sel = types == t
             rec[f"rms_rel_{t}"] = float(np.sqrt((rel[sel] ** 2).sum(axis=1).mean()))
         out.append(rec)
-    return out
+    return out, (first_frame if first is not None else None)
 
 
-def start_displacement(folder, dump):
+def start_displacement(folder, first_frame):
     """rms xy displacement (minimum image) of the large spheres (type 1) from the start
-    (initial.data) to the first dump frame: what moved before the dumps began."""
+    (initial.data) to the first dump frame ((lx, ly), xy by id): what moved before the dumps
+    began."""
     lines = open(os.path.join(folder, "initial.data")).read().split("\n")
     i = lines.index("Atoms # sphere") + 2
     start = {}
@@ -77,15 +84,12 @@ def start_displacement(folder, dump):
         w = lines[i].split()
         start[int(w[0])] = (int(w[1]), float(w[4]), float(w[5]))
         i += 1
-    frame = next(dump_frames(dump), None)
-    if frame is None:
+    if first_frame is None:
         return float("nan")
-    step, (lx, ly), types, xy = frame
+    (lx, ly), xy = first_frame
     ids = sorted(start)
     a = np.array([[start[k][1], start[k][2]] for k in ids])
-    d = xy - a
-    d[:, 0] -= lx * np.round(d[:, 0] / lx)
-    d[:, 1] -= ly * np.round(d[:, 1] / ly)
+    d = nearest_image(xy - a, lx, ly)
     sel = np.array([start[k][0] == 1 for k in ids])
     return float(np.sqrt((d[sel] ** 2).sum(axis=1).mean())) if sel.any() else float("nan")
 
@@ -127,7 +131,7 @@ def check(folder):
     s = json.load(open(os.path.join(folder, "summary.json")))
     p = s["parameters"]
     dt, t_end = float(p["dt"]), float(s["time"])
-    disp = displacements(os.path.join(folder, "dump.lammpstrj"), dt)
+    disp, first_frame = displacements(os.path.join(folder, "dump.lammpstrj"), dt)
     n = 4
     t0 = disp[0]["t"] if disp else float(p["t_sample"])
     edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
@@ -136,7 +140,7 @@ def check(folder):
     return {"run": os.path.basename(os.path.normpath(folder)), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
             "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
-            "start_displacement_large": start_displacement(folder, os.path.join(folder, "dump.lammpstrj")),
+            "start_displacement_large": start_displacement(folder, first_frame),
             "verdict": verdict(disp, wins, float(p["d_large"]))}
 
 

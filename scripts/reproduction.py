@@ -6,8 +6,9 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
 
     results.csv        one row per point: parameters, counts, cost (wall seconds, ns per
                        particle-step), temperatures and contacts, Psi6 (mean, error, 1/sqrt(N_l)
-                       floor, the patch null's 95th percentile where the analysis has it), the local order <|psi6_i|>, g(R) contact peak and the largest peak
-                       beyond contact, S(k) maximum
+                       floor, the patch null's 95th percentile where the analysis has it), the
+                       local order <|psi6_i|>, g(R) contact peak and the largest peak beyond
+                       contact, S(k) maximum
     windows.csv        Psi6 and the g(R) peaks in successive time windows of every point
                        (structure_analysis --from/--to over the same dump; convergence evidence)
     convergence.png    g(R) per window and Psi6 against window for the points of --converge
@@ -472,7 +473,7 @@ def null_line(r):
 
 def null_text(r):
     v = r.get("psi6_null_p95", float("nan"))
-    return f"{v:.3f}" if v == v else f"{r['psi6_floor']:.3f} (floor)"
+    return f"{null_line(r):.3f}" + ("" if v == v else " (floor)")
 
 
 def fmt_pm(v, e, digits=3):

@@ -104,12 +104,12 @@ def main(argv=None):
         print("|---|---|---|---|")
         rows = {}
         for key, label in KEYS:
-            (a, ea), (b, eb) = mean_err([run_value(f, args.analyse, key) for f in step]), \
-                mean_err([run_value(f, args.analyse, key) for f in skip])
+            step_values = [run_value(f, args.analyse, key) for f in step]
+            skip_values = [run_value(f, args.analyse, key) for f in skip]
+            (a, ea), (b, eb) = mean_err(step_values), mean_err(skip_values)
             z = (b - a) / math.hypot(ea, eb) if (ea > 0 or eb > 0) else float("nan")
-            rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z,
-                             step_values=[run_value(f, args.analyse, key) for f in step],
-                             skip_values=[run_value(f, args.analyse, key) for f in skip])
+            rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z, step_values=step_values,
+                             skip_values=skip_values)
             print(f"| {label} | {a:.4g} +- {ea:.2g} | {b:.4g} +- {eb:.2g} | {z:+.2f} |")
         result.append(dict(point=point, step_runs=len(step), skip_runs=len(skip), observables=rows))
     if args.json:

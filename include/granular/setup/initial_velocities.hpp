@@ -12,11 +12,10 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
-#include <sstream>
-#include <string>
 
 #include <granular/core/errors.hpp>
 #include <granular/core/types.hpp>
+#include <granular/setup/state_point.hpp> // detail::num
 
 namespace granular {
 
@@ -25,11 +24,8 @@ namespace granular {
 /// Throws invalid_parameter for rms < 0 or not finite; rms = 0 sets every velocity to zero.
 template <class Particles>
 void draw_initial_velocities(Particles& p, real rms, std::uint64_t seed) {
-  if (!(rms >= 0) || !std::isfinite(rms)) {
-    std::ostringstream m;
-    m << "initial speed (rms per component) = " << rms << " m/s must be finite and >= 0";
-    throw invalid_parameter(m.str());
-  }
+  if (!(rms >= 0) || !std::isfinite(rms))
+    throw invalid_parameter("initial speed (rms per component) = " + detail::num(rms) + " m/s must be finite and >= 0");
   if (rms == 0) { // exactly at rest (0 times a negative draw would be -0)
     for (auto& v : p.velocity) v.setZero();
     return;
