@@ -119,17 +119,22 @@ particle_store<true> initial_particles(run_config& c, const slab_counts& n, bool
   return p;
 }
 
+constexpr const char* series_header = "time,kinetic_energy,T_h_large,T_z_large,T_h_small,T_z_small,contacts_per_particle,wall_contacts\n";
+
 } // namespace
 
 int main(int argc, char** argv) {
   run_config c;
   std::string resume_dir, dt_text = "3e-7";
-  bool overwrite = false, unsafe_dt = false;
+  bool overwrite = false, unsafe_dt = false, fresh_outputs = false;
   std::int64_t stop_after = 0;
   CLI::App app{"Vibrated, confined binary granular mixture (Nakai & Yoshii). Defaults: a small demo scene; paper values otherwise (docs/model.md)."};
   add_options(app, c, dt_text);
   app.add_option("--resume", resume_dir, "continue the run in this directory from its checkpoint (with --t-end: extend it)");
   app.add_flag("--overwrite", overwrite, "replace an existing run in --out");
+  app.add_flag("--fresh-outputs", fresh_outputs,
+               "with --resume: continue from checkpoint.bin and config.json alone (a run moved to another machine); "
+               "series.csv and the dump start empty at the checkpoint's step, the averages in summary.json still cover the whole run");
   app.add_option("--stop-after-steps", stop_after, "pause after this many steps of this invocation (checkpoint, exit 0; continue with --resume)");
   app.add_flag("--unsafe-dt", unsafe_dt, "skip the time-step stability refusal (for sentinel tests and experts)");
   try {
@@ -161,8 +166,22 @@ int main(int argc, char** argv) {
       n = validate(c, warnings, unsafe_dt);
     }
     sim.emplace(make_simulation(c, std::move(p), resuming));
+    if (fresh_outputs && !resuming) throw invalid_parameter("--fresh-outputs continues a run: it needs --resume DIR");
     if (resuming) {
-      dir.resume(outputs, *sim, st);
+      if (fresh_outputs) { // a refused resume below leaves at most empty outputs, which a retry may replace
+        for (const auto& f : outputs)
+          if (std::filesystem::exists(dir.file(f)) && std::filesystem::file_size(dir.file(f)) > 0)
+            throw invalid_parameter("--fresh-outputs: " + dir.file(f).string() +
+                                    " exists and is not empty; it would be replaced (move it away first, or resume without --fresh-outputs)");
+        dir.resume_with_new_outputs(outputs, *sim, st);
+        c.outputs_from_step = sim->step_count();
+        std::fputs(series_header, dir.output(0));
+      } else {
+        if (const auto gone = dir.missing(outputs); !gone.empty())
+          throw invalid_parameter("--resume " + resume_dir + ": " + gone.front() +
+                                  " is missing; to continue from checkpoint.bin and config.json alone, add --fresh-outputs (the outputs then start at the checkpoint's step)");
+        dir.resume(outputs, *sim, st);
+      }
       if (sim->time() > c.t_end + 0.5 * c.dt)
         throw invalid_parameter("t-end = " + detail::num(c.t_end) + " s is before the checkpoint at t = " + detail::num(sim->time()) + " s");
       std::filesystem::remove(dir.file("summary.json"));
@@ -170,7 +189,7 @@ int main(int argc, char** argv) {
       dir.start(outputs, {"summary.json", "summary.partial.json", "checkpoint.bin", "snapshot_end.png", "fault.json"});
       write_lammps_data(dir.file("initial.data").string(), sim->particles(), vec3(0, 0, 0), vec3(c.L, c.L, c.H));
       write_png_snapshot(dir.file("snapshot_start.png").string(), sim->particles(), c.L, c.L, 1000, "t = 0 s");
-      std::fputs("time,kinetic_energy,T_h_large,T_z_large,T_h_small,T_z_small,contacts_per_particle,wall_contacts\n", dir.output(0));
+      std::fputs(series_header, dir.output(0));
     }
     dir.write_atomic("config.json", json(nlohmann::json(c)).dump(2) + "\n");
   } catch (const std::exception& e) { // bad input, unreadable data file or checkpoint: nothing was run

@@ -44,6 +44,7 @@ struct run_config {
   double init_speed = 0;            ///< rms of each initial velocity component [m/s] (0: at rest)
   std::string init_from;
   std::string out = "run";
+  std::int64_t outputs_from_step = 0; ///< series.csv and the dump start here (--resume --fresh-outputs)
 };
 
 inline void to_json(nlohmann::json& j, const run_config& c) {
@@ -54,7 +55,8 @@ inline void to_json(nlohmann::json& j, const run_config& c) {
                      {"dt", c.dt}, {"dt_auto", c.dt_auto}, {"dt_tolerance", c.dt_tolerance}, {"dt_reason", c.dt_reason}, {"t_end", c.t_end}, {"t_sample", c.t_sample}, {"sample_every", c.sample_every},
                      {"dump_every", c.dump_every}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
                      {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"init", c.init},
-                     {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out}};
+                     {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out},
+                     {"outputs_from_step", c.outputs_from_step}};
 }
 
 inline void from_json(const nlohmann::json& j, run_config& c) {
@@ -68,6 +70,7 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   get("dump_every", c.dump_every); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
   get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit); get("init", c.init);
   get("init_speed", c.init_speed); get("init_from", c.init_from); get("out", c.out);
+  get("outputs_from_step", c.outputs_from_step);
 }
 
 /// The command-line options of a run (every one also settable from --config FILE).
@@ -132,13 +135,14 @@ inline void parse_dt(run_config& c, const std::string& text) {
 /// command line: --t-end (extend the run), --threads, --stop-after-steps, --unsafe-dt. Any
 /// other option given would silently disagree with the run, so it is refused, by name.
 inline run_config resumed_config(const CLI::App& app, const std::string& dir, const run_config& given) {
-  const std::set<std::string> may_change{"--resume", "--t-end", "--threads", "--thread-probe-steps", "--stop-after-steps", "--unsafe-dt"};
+  const std::set<std::string> may_change{"--resume", "--t-end", "--threads", "--thread-probe-steps", "--stop-after-steps", "--unsafe-dt",
+                                         "--fresh-outputs"};
   std::string fixed;
   for (const CLI::Option* o : app.get_options())
     if (o->count() > 0 && !may_change.count(o->get_name())) fixed += (fixed.empty() ? "" : ", ") + o->get_name();
   if (!fixed.empty())
     throw granular::invalid_parameter("--resume " + dir + ": " + fixed +
-                                      " cannot change on resume (fixed by its config.json); allowed: --t-end, --threads, --thread-probe-steps, --stop-after-steps");
+                                      " cannot change on resume (fixed by its config.json); allowed: --t-end, --threads, --thread-probe-steps, --stop-after-steps, --fresh-outputs");
   std::ifstream f(std::filesystem::path(dir) / "config.json");
   if (!f) throw granular::invalid_parameter("--resume " + dir + ": no config.json (not a vibrated_mixture run directory)");
   run_config c = nlohmann::json::parse(f).get<run_config>();

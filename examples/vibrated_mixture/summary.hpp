@@ -74,6 +74,7 @@ nlohmann::ordered_json summary_json(const run_config& c, const Sim& sim, const w
                                {"profile_ns_per_particle_step", {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per},
                                  {"pairs", pr.pairs * per}, {"walls", pr.walls * per}, {"total_in_run", pr.total() * per}}}}},
               {"files", {{"series", outputs[0]}, {"dump", outputs[1]}, {"initial_data", "initial.data"}, {"snapshot_start", "snapshot_start.png"},
-                         {"snapshot_end", "snapshot_end.png"}, {"checkpoint", run_directory::checkpoint_name}}}};
+                         {"snapshot_end", "snapshot_end.png"}, {"checkpoint", run_directory::checkpoint_name},
+                         {"outputs_from", {{"step", c.outputs_from_step}, {"time", sim.settings().t0 + static_cast<double>(c.outputs_from_step) * c.dt}}}}}};
 }
 

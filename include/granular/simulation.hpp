@@ -161,6 +161,9 @@ public:
   std::size_t neighbor_builds() const { return list_.builds(); }
   /// What the free-flight schedule counted (run_settings::skip_free_flight).
   const free_flight_counters& free_flight() const { return ff_.counters; }
+  /// Whether sphere i is asleep on its flight (skip_free_flight; false on the step path and
+  /// before the first run() call).
+  bool sleeping(std::size_t i) const { return ff_.size() == p_.size() && !ff_.awake(i); }
   /// Time per phase accumulated by run() when run_settings::profile is set.
   const phase_profile& profile() const { return profile_; }
 

@@ -174,4 +174,38 @@ check "[ $rc -eq 0 ] && $PY -c \"import json; f=json.load(open('$T/ff/summary.js
 check "cmp -s '$T/ffu/dump.lammpstrj' '$T/ffp/dump.lammpstrj' && cmp -s '$T/ffu/series.csv' '$T/ffp/series.csv'" "resumed skip run differs"
 refuse bad_free_flight "free-flight .jump. is not step.skip" --free-flight jump
 
+# 15. A run moved elsewhere with checkpoint.bin and config.json alone: --resume refuses it by
+#     naming the missing output and the flag; --resume --fresh-outputs continues it, and its
+#     series.csv and dump are exactly the uninterrupted run's rows and frames after the
+#     checkpoint, its summary the same physics. Outputs that exist are never replaced.
+"$V" --out "$T/mvsrc" "${SHORT[@]}" --stop-after-steps 9000 2>/dev/null
+mkdir "$T/mv" && cp "$T/mvsrc/config.json" "$T/mvsrc/checkpoint.bin" "$T/mv/"
+"$V" --resume "$T/mv" 2>"$T/mv.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'series.csv is missing.*--fresh-outputs' '$T/mv.err'" "resume without outputs not refused by name (rc $rc): $(cat "$T/mv.err")"
+"$V" --resume "$T/mv" --fresh-outputs 2>"$T/mv.err"; rc=$?
+check "[ $rc -eq 0 ] && $PY - '$T/a' '$T/mv' <<'PYEOF'
+import json, sys
+a, m = sys.argv[1], sys.argv[2]
+def frames(path):
+    text = open(path).read()
+    return {int(f.split(chr(10))[1]): f for f in text.split('ITEM: TIMESTEP')[1:]}
+fa, fm = frames(a + '/dump.lammpstrj'), frames(m + '/dump.lammpstrj')
+assert fm and min(fm) > 9000 and fm == {k: v for k, v in fa.items() if k > 9000}, (sorted(fa), sorted(fm))
+ra, rm = open(a + '/series.csv').read().splitlines(), open(m + '/series.csv').read().splitlines()
+assert rm[0] == ra[0] and rm[1:] == [r for r in ra[1:] if float(r.split(',')[0]) > 9000 * 3e-7 + 1e-12], (len(ra), len(rm))
+sa, sm = json.load(open(a + '/summary.json')), json.load(open(m + '/summary.json'))
+assert sm['files']['outputs_from']['step'] == 9000 and sm['parameters']['outputs_from_step'] == 9000
+for s in (sa, sm):
+    for k in ('wall_seconds', 'ns_per_particle_step', 'performance', 'files'):
+        s.pop(k)
+    for k in ('out', 'outputs_from_step'):
+        s['parameters'].pop(k)
+assert sa == sm
+PYEOF" "continued run differs from the tail of the uninterrupted run (rc $rc): $(tail -1 "$T/mv.err")"
+cp "$T/mv/series.csv" "$T/mv.series"
+"$V" --resume "$T/mv" --fresh-outputs --t-end 0.009 2>"$T/mv2.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'series.csv exists and is not empty' '$T/mv2.err' && cmp -s '$T/mv/series.csv' '$T/mv.series'" \
+  "--fresh-outputs replaced existing outputs (rc $rc): $(cat "$T/mv2.err")"
+refuse fresh_without_resume "fresh-outputs continues a run: it needs --resume" --fresh-outputs
+
 finish

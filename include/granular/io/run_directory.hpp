@@ -65,6 +65,26 @@ public:
     open(outputs, "a");
   }
 
+  /// Continues a run whose earlier outputs are not here (it moved to another machine with its
+  /// checkpoint alone, the outputs so far archived or analysed elsewhere): reads the checkpoint
+  /// into `states`, then opens the outputs empty, to be written from the checkpoint's step on.
+  template <class... States>
+  void resume_with_new_outputs(const std::vector<std::string>& outputs, States&... states) {
+    checkpoint_reader r(file(checkpoint_name).string());
+    (states.load(r), ...);
+    std::vector<std::int64_t> sizes; // the old outputs' lengths: read to keep the archive in step
+    r.get(sizes);
+    open(outputs, "w");
+  }
+
+  /// The outputs of `outputs` that are not in the directory (resume() needs every one).
+  std::vector<std::string> missing(const std::vector<std::string>& outputs) const {
+    std::vector<std::string> out;
+    for (const auto& name : outputs)
+      if (!std::filesystem::exists(file(name))) out.push_back(name);
+    return out;
+  }
+
   /// The k-th output, in the order given to start()/resume().
   std::FILE* output(std::size_t k) const { return outputs_[k]; }
 
