@@ -138,4 +138,43 @@ for p in "${POINTS[@]}"; do
 done
 unset SM_EXTRA
 
+# 6. Runs longer than a session (scripts/long_runs.py, docs/workflow.md): a longer t_end extends
+#    a finished point (resumed, not restarted); the bank takes its windows and its state; restored
+#    into another work directory without its outputs, a still longer t_end continues it with
+#    fresh outputs, and the frames it writes are exactly those of one uninterrupted run.
+LR=(/usr/bin/python3 "$SRC/scripts/long_runs.py")
+toy_t_end() { echo "profiles={toy: {overrides: {L: 0.02, t_end: $1, t_sample: 0.001, sample_every: 1000, checkpoint_every: 2000}}}"; }
+p=pl0.2_ps0.8
+SM_EXTRA=$(toy_t_end 0.004) sm "$T/e" runs_toy2 > "$T/e1.out" 2>&1
+SM_EXTRA=$(toy_t_end 0.006) sm "$T/e" runs_toy2 > "$T/e2.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'resuming from .* --t-end 0.006' '$T/e/runs/toy2/$p/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/e/runs/toy2/$p/workflow_simulate.log'" \
+  "a longer t_end did not extend the finished point (rc $rc): $(tail -3 "$T/e/runs/toy2/$p/workflow_simulate.log")"
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/store/toy2/checkpoints/$p.tar.xz' ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' <<'PYEOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
+    t0 = sorted(float(r['t0']) for r in rows if r['point'] == point)
+    assert t0 == [0.001, 0.002, 0.003, 0.004, 0.005], (point, t0)
+    assert all(float(r['psi6']) >= 0 and float(r['T_h_small']) > 0 for r in rows)
+PYEOF" "bank of the extended toy points (rc $rc): $(tail -5 "$T/bank.out")"
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
+check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
+"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/f/runs/toy2/$p/checkpoint.bin' ] && [ ! -e '$T/f/runs/toy2/$p/series.csv' ]" "restore (rc $rc): $(cat "$T/restore.out")"
+SM_EXTRA=$(toy_t_end 0.008) sm "$T/f" runs_toy2 > "$T/f.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'resuming from .*--fresh-outputs' '$T/f/runs/toy2/$p/workflow_simulate.log'" \
+  "the restored point did not continue with fresh outputs (rc $rc): $(tail -5 "$T/f.out")"
+"$V" --out "$T/ref8" $(cat "$T/f/runs/toy2/$p/workflow_args.txt") 2>/dev/null
+check "/usr/bin/python3 - '$T/ref8/dump.lammpstrj' '$T/f/runs/toy2/$p/dump.lammpstrj' <<'PYEOF'
+import sys
+def frames(path):
+    return {int(f.split(chr(10))[1]): f for f in open(path).read().split('ITEM: TIMESTEP')[1:]}
+ref, cont = frames(sys.argv[1]), frames(sys.argv[2])
+first = min(cont)
+assert cont and cont == {k: v for k, v in ref.items() if k >= first} and first > max(ref) // 2, (sorted(ref), sorted(cont))
+PYEOF" "the continued point's frames differ from one uninterrupted run"
+"${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'pl0.55_ps0.6' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
+
 finish

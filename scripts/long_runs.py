@@ -1,0 +1,261 @@
+#!/usr/bin/env python3
+"""Runs longer than a session (docs/workflow.md, "Runs longer than a session").
+
+A machine lives for one session, a run of 100 s of shaking for several. Between sessions a run
+is kept in the repository as its bank: the state it reached (checkpoint.bin, config.json,
+workflow_args.txt and its partial summary, compressed: a few hundred kB) and the analysis of
+every window of its dump so far (one CSV row per window). The dumps themselves are never kept.
+
+    python3 scripts/long_runs.py restore --series finding2     # before the runs: bank -> runs/
+    timeout -s INT 2h snakemake -c2 all_finding2 ...            # the runs go on from there
+    python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
+    python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
+
+restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
+missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
+outputs start at the banked step). bank analyses the windows [k W, (k + 1) W) that lie wholly
+in a run's dump and are not yet banked (structure_analysis of the large spheres; large-large
+contacts; the series.csv means), appends them to <store>/<series>/windows.csv and replaces the
+point's banked state with the run's newest checkpoint. status prints, per point, the time
+reached, the windows banked and Psi6 in the last two fifths of the run, and per state point
+(the seeds of a point pooled) whether Psi6 has levelled off: the means over the seeds of the
+fourth and the fifth fifth agree within their combined seed error (issue 12's criterion).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import statistics
+import sys
+import tarfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import reproduction as rp  # noqa: E402
+
+# what a bank holds of a run; its summary is banked as summary.partial.json even for a run that
+# had finished, so that a restored run is one the workflow continues, not one it takes as done
+BANKED_FILES = ("checkpoint.bin", "config.json", "workflow_args.txt")
+COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95", "S_max", "g_contact", "g_outer",
+           "R_outer", "ll_contacts", "T_h_large", "T_z_large", "T_h_small", "contacts_per_particle"]
+
+
+def run_state(folder):
+    """(steps, time, dt, outputs_from_time) of the run in folder from its summary, or None."""
+    for name in ("summary.json", "summary.partial.json"):
+        p = os.path.join(folder, name)
+        if os.path.exists(p):
+            s = rp.load_json(p)
+            frm = s.get("files", {}).get("outputs_from", {}).get("time", 0.0)
+            return int(s["steps"]), float(s["time"]), float(s["parameters"]["dt"]), float(frm)
+    return None
+
+
+def banked_state(tar_path):
+    """(steps, time) of a banked state, from the summary inside the archive."""
+    with tarfile.open(tar_path) as t:
+        s = json.load(t.extractfile("summary.partial.json"))
+    return int(s["steps"]), float(s["time"])
+
+
+def read_windows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def write_windows(path, rows):
+    rows = sorted(rows, key=lambda r: (r["point"], float(r["t0"])))
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    os.replace(tmp, path)
+
+
+def large_contacts_by_window(dump, dt, windows, tol=1.02):
+    """{(t0, t1): mean large-large contacts per large sphere} over the dump's frames, in one pass."""
+    counts = {w: [] for w in windows}
+
+    def finish(frame):
+        if frame is None or not frame["rows"] or frame["box"] is None:
+            return
+        a = np.array(frame["rows"], dtype=float)
+        x, y, z, rad = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
+        lx, ly = frame["box"]
+        dx = x[:, None] - x[None, :]
+        dy = y[:, None] - y[None, :]
+        dx -= lx * np.round(dx / lx)
+        dy -= ly * np.round(dy / ly)
+        dz = z[:, None] - z[None, :]
+        r = np.sqrt(dx * dx + dy * dy + dz * dz)
+        touch = (r < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
+        counts[frame["window"]].append(touch.sum() / len(x))
+
+    frame, item, cols, box = None, "", {}, []
+    with open(dump) as f:
+        for line in f:
+            if line.startswith("ITEM:"):
+                item = line[6:].strip()
+                if item.startswith("ATOMS"):
+                    cols = {c: i for i, c in enumerate(item.split()[1:])}
+                elif item.startswith("BOX"):
+                    box = []
+                continue
+            if item == "TIMESTEP":
+                finish(frame)
+                t = int(line) * dt
+                w = next((w for w in windows if w[0] - 1e-9 <= t < w[1] - 1e-9), None)
+                frame = {"rows": [], "box": None, "window": w} if w else None
+            elif item.startswith("BOX"):
+                lo, hi = (float(v) for v in line.split()[:2])
+                box.append(hi - lo)
+                if frame is not None and len(box) == 2:
+                    frame["box"] = tuple(box)
+            elif item.startswith("ATOMS") and frame is not None:
+                v = line.split()
+                if v[cols["type"]] == "1":
+                    frame["rows"].append((v[cols["x"]], v[cols["y"]], v[cols["z"]], v[cols["radius"]]))
+    finish(frame)
+    return {w: (float(np.mean(c)) if c else float("nan")) for w, c in counts.items()}
+
+
+def series_window(path, t0, t1):
+    d = rp.read_csv(path)
+    sel = (d["time"] >= t0 - 1e-9) & (d["time"] < t1 - 1e-9)
+    return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
+
+
+def bank(args):
+    runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series)
+    os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
+    table = os.path.join(store, "windows.csv")
+    rows = read_windows(table)
+    have = {(r["point"], round(float(r["t0"]), 6)) for r in rows}
+    for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+        folder = os.path.join(runs, point)
+        state = run_state(folder)
+        if state is None or not os.path.exists(os.path.join(folder, "checkpoint.bin")):
+            continue
+        steps, t_now, dt, t_from = state
+        cfg = rp.load_json(os.path.join(folder, "config.json"))
+        first = max(t_from, float(cfg["t_sample"]))
+        k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(t_now / args.window + 1e-9)
+        todo = [(k * args.window, (k + 1) * args.window) for k in range(k0, k1)
+                if (point, round(k * args.window, 6)) not in have]
+        dump = os.path.join(folder, "dump.lammpstrj")
+        if todo and os.path.exists(dump):
+            ll = large_contacts_by_window(dump, dt, todo)
+            for t0, t1 in todo:
+                out = rp.window_analysis(folder, args.analyse, dt, t0, t1)
+                a = rp.load_json(os.path.join(out, "summary.json"))
+                rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
+                       "psi6": a["psi6"]["mean"], "psi6_local": a.get("psi6_local", {}).get("mean", ""),
+                       "psi6_null_p95": (a["psi6"].get("patch_null") or {}).get("p95", ""), "S_max": a["sk"]["peak"]["S"],
+                       "ll_contacts": ll[(t0, t1)]}
+                rec.update({k: v for k, v in rp.rdf_peaks(out).items() if k in COLUMNS})
+                rec.update({k: v for k, v in series_window(os.path.join(folder, "series.csv"), t0, t1).items() if k in COLUMNS})
+                rows.append(rec)
+                have.add((point, round(t0, 6)))
+            print(f"{point}: banked windows {todo[0][0]:g}-{todo[-1][1]:g} s")
+        tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
+        old = banked_state(tar_path) if os.path.exists(tar_path) else None
+        if old is None or old[0] < steps:
+            tmp = tar_path + ".tmp"
+            with tarfile.open(tmp, "w:xz") as t:
+                for name in BANKED_FILES:
+                    p = os.path.join(folder, name)
+                    if os.path.exists(p):
+                        t.add(p, arcname=name)
+                newest = max((os.path.join(folder, n) for n in ("summary.json", "summary.partial.json")
+                              if os.path.exists(os.path.join(folder, n))), key=os.path.getmtime)
+                t.add(newest, arcname="summary.partial.json")
+            os.replace(tmp, tar_path)
+            print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
+    write_windows(table, rows)
+    return 0
+
+
+def restore(args):
+    runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series, "checkpoints")
+    for name in sorted(os.listdir(store)) if os.path.isdir(store) else []:
+        if not name.endswith(".tar.xz"):
+            continue
+        point, tar_path = name[: -len(".tar.xz")], os.path.join(store, name)
+        folder = os.path.join(runs, point)
+        here, banked = run_state(folder), banked_state(tar_path)
+        if here is not None and banked is not None and here[0] >= banked[0]:
+            print(f"{point}: the run here (t = {here[1]:g} s) is not older than the bank; kept")
+            continue
+        if os.path.isdir(folder) and os.listdir(folder):
+            old = folder + ".before-restore"
+            if os.path.exists(old):
+                raise SystemExit(f"long_runs.py: {old} exists; move it away before restoring {point}")
+            os.rename(folder, old)
+            print(f"{point}: the older run here moved to {old}")
+        os.makedirs(folder, exist_ok=True)
+        with tarfile.open(tar_path) as t:
+            t.extractall(folder, filter="data") if hasattr(tarfile, "data_filter") else t.extractall(folder)
+        print(f"{point}: restored at t = {banked[1]:g} s")
+    return 0
+
+
+def levelled(rows, fifths=5):
+    """Per point: Psi6 over the windows of the 4th and the 5th fifth of the banked span."""
+    out = {}
+    for point in sorted({r["point"] for r in rows}):
+        w = sorted((float(r["t0"]), float(r["t1"]), float(r["psi6"])) for r in rows if r["point"] == point)
+        t_first, t_last = w[0][0], w[-1][1]
+        span = (t_last - t_first) / fifths
+        part = lambda k: [p for t0, t1, p in w if t_first + k * span - 1e-9 <= t0 and t1 <= t_first + (k + 1) * span + 1e-9]
+        out[point] = {"from": t_first, "to": t_last, "windows": len(w), "fourth": part(fifths - 2), "fifth": part(fifths - 1)}
+    return out
+
+
+def status(args):
+    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
+    if not rows:
+        print(f"no banked windows for {args.series}")
+        return 0
+    per = levelled(rows)
+    print(f"{'point':28s} {'banked':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s}")
+    groups = {}
+    for point, v in per.items():
+        m4 = statistics.fmean(v["fourth"]) if v["fourth"] else float("nan")
+        m5 = statistics.fmean(v["fifth"]) if v["fifth"] else float("nan")
+        print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {m4:15.3f} {m5:15.3f}")
+        groups.setdefault(re.sub(r"_s\d+$", "", point), []).append((m4, m5))
+    print("\nstate points, seeds pooled: levelled off when the 4th and 5th fifths agree within their seed errors")
+    for g, ms in sorted(groups.items()):
+        if len(ms) < 2:
+            print(f"{g:28s} {len(ms)} seed: no seed error")
+            continue
+        a, b = [m[0] for m in ms], [m[1] for m in ms]
+        ea, eb = statistics.stdev(a) / math.sqrt(len(a)), statistics.stdev(b) / math.sqrt(len(b))
+        d, e = statistics.fmean(b) - statistics.fmean(a), math.hypot(ea, eb)
+        print(f"{g:28s} {len(ms)} seeds: Psi6 {statistics.fmean(a):.3f} +- {ea:.3f} -> {statistics.fmean(b):.3f} +- {eb:.3f}: "
+              f"{'levelled off' if abs(d) <= e else 'still moving'} (difference {d:+.3f} +- {e:.3f})")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("command", choices=("bank", "restore", "status"))
+    ap.add_argument("--series", required=True)
+    ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
+    ap.add_argument("--window", type=float, default=5.0, help="window width W [s] (bank)")
+    rp.add_run_arguments(ap)
+    args = ap.parse_args(argv)
+    if args.window <= 0:
+        ap.error(f"--window {args.window} must be > 0")
+    return {"bank": bank, "restore": restore, "status": status}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
