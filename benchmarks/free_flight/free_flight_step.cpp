@@ -15,8 +15,9 @@ using namespace granular;
 using paper_slab::sim_t;
 
 namespace {
-sim_t make(const particle_store<true>& p, real L, bool skip, bool audit) {
-  return paper_slab::make(p, L, run_settings{.profile = true, .skip_free_flight = skip, .audit_free_flight = audit});
+/// A simulation of state p at time t0 (the walls' phase of the run the state comes from).
+sim_t make(const particle_store<true>& p, real L, real t0, bool skip, bool audit) {
+  return paper_slab::make(p, L, run_settings{.t0 = t0, .profile = true, .skip_free_flight = skip, .audit_free_flight = audit});
 }
 } // namespace
 
@@ -25,11 +26,11 @@ int main(int argc, char** argv) {
   const long steps = argc > 3 ? std::atol(argv[3]) : 50000;
   const bool audit = argc > 4 && std::atoi(argv[4]) == 1;
   const auto p = paper_slab::mixture(L, phil, phis, 1);
-  auto warm = make(p, L, false, false);
+  auto warm = make(p, L, 0, false, false);
   warm.run(125000); // 0.05 s of shaking on the step path
   double ns[2] = {0, 0};
   for (int mode = 0; mode < 2; ++mode) {
-    auto s = make(warm.particles(), L, mode == 1, audit);
+    auto s = make(warm.particles(), L, warm.time(), mode == 1, audit);
     const auto t0 = std::chrono::steady_clock::now();
     s.run(steps);
     const double per = 1e9 / (static_cast<double>(steps) * static_cast<double>(s.particles().size()));

@@ -1,0 +1,27 @@
+# Finding 2 to steady state (issue 12, item 1): hexagonal order of the large spheres at
+# phi_l = 0.55 with phi_s = 0.7 and 0.8, three seeds each (each seed its own placement of both
+# species), run until Psi6 levels off and for at least 100 s. Ratio 3, binary, L = 50 mm,
+# Gamma = 25, lammps-2021 (the convention of the ratio3 series), the step path.
+#
+# No session can run 100 s of six points (about 3 core-hours per point), so the runs go on from
+# session to session (docs/workflow.md, "Runs longer than a session"): each session restores the
+# banked states (scripts/long_runs.py restore --series finding2), raises t_end below by what its
+# budget allows, runs `snakemake -c2 all_finding2`, and banks the windows and states again
+# (scripts/long_runs.py bank). t_end here is how far the runs have been asked to go so far.
+# phi_s = 0.45, 0.5 and 0.6 join once these six have levelled off.
+description: "finding 2: phi_l = 0.55, phi_s 0.7 and 0.8, 3 seeds, to >= 100 s (continued across sessions)"
+defaults:
+  phi_large: 0.55
+  d_small: 0.001
+  t_end: 10.0
+  t_sample: 1.0
+  sample_every: 250000     # 0.1 s between samples and dump frames
+  checkpoint_every: 2500000  # 1 s
+  free_flight: step
+points:
+  - {name: pl0.55_ps0.7_s1, phi_small: 0.7, seed: 1}
+  - {name: pl0.55_ps0.7_s2, phi_small: 0.7, seed: 2}
+  - {name: pl0.55_ps0.7_s3, phi_small: 0.7, seed: 3}
+  - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1}
+  - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2}
+  - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3}
