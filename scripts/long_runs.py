@@ -10,6 +10,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     timeout -s INT 2h snakemake -c2 all_finding2 ...            # the runs go on from there
     python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
+    python3 scripts/long_runs.py plot --series finding2         # Psi6 and g(R) peak against time
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -244,9 +245,45 @@ def status(args):
     return 0
 
 
+def plot(args):
+    """Psi6 and the contact peak of g(R) against time, one panel per state point, a line per seed,
+    the patch null's 95th percentile dashed: <store>/<series>/windows.png."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
+    if not rows:
+        print(f"no banked windows for {args.series}")
+        return 0
+    groups = {}
+    for r in rows:
+        groups.setdefault(re.sub(r"_s\d+$", "", r["point"]), {}).setdefault(r["point"], []).append(r)
+    fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6), squeeze=False, sharex=True)
+    for c, (g, seeds) in enumerate(sorted(groups.items())):
+        for point, rs in sorted(seeds.items()):
+            rs = sorted(rs, key=lambda r: float(r["t0"]))
+            mid = [0.5 * (float(r["t0"]) + float(r["t1"])) for r in rs]
+            seed = re.search(r"_s(\d+)$", point)
+            label = f"seed {seed.group(1)}" if seed else point
+            line, = axes[0][c].plot(mid, [float(r["psi6"]) for r in rs], "o-", ms=3, label=label)
+            null = [float(r["psi6_null_p95"]) if r.get("psi6_null_p95") else float("nan") for r in rs]
+            axes[0][c].plot(mid, null, "--", color=line.get_color(), lw=0.8)
+            axes[1][c].plot(mid, [float(r["g_contact"]) for r in rs], "o-", ms=3, color=line.get_color())
+        axes[0][c].set_title(g)
+        axes[0][c].set_ylabel("Psi6 (dashed: patch null p95)")
+        axes[1][c].set_ylabel("contact peak of g(R)")
+        axes[1][c].set_xlabel("t [s] (window centre)")
+        axes[0][c].legend(fontsize=8)
+    fig.tight_layout()
+    out = os.path.join(args.store, args.series, "windows.png")
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "status"))
+    ap.add_argument("command", choices=("bank", "restore", "status", "plot"))
     ap.add_argument("--series", required=True)
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=5.0, help="window width W [s] (bank)")
@@ -254,7 +291,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.window <= 0:
         ap.error(f"--window {args.window} must be > 0")
-    return {"bank": bank, "restore": restore, "status": status}[args.command](args)
+    return {"bank": bank, "restore": restore, "status": status, "plot": plot}[args.command](args)
 
 
 if __name__ == "__main__":
