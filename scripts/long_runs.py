@@ -19,8 +19,10 @@ in a run's dump and are not yet banked (structure_analysis of the large spheres;
 contacts; the series.csv means), appends them to <store>/<series>/windows.csv and replaces the
 point's banked state with the run's newest checkpoint. status prints, per point, the time
 reached, the windows banked and Psi6 in the last two fifths of the run, and per state point
-(the seeds of a point pooled) whether Psi6 has levelled off: the means over the seeds of the
-fourth and the fifth fifth agree within their combined seed error (issue 12's criterion).
+(the seeds of a point pooled, all banked over the same span) whether Psi6 has levelled off: the
+change from the fourth to the fifth fifth, seed by seed, is within its seed error (issue 12's
+criterion). A run stopped in the middle of a window loses that window (its next session's dump
+starts after it): let the runs end on a whole window, as a t_end in whole seconds does.
 """
 import argparse
 import csv
@@ -29,6 +31,7 @@ import math
 import os
 import re
 import statistics
+import struct
 import sys
 import tarfile
 
@@ -44,22 +47,39 @@ COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95",
            "R_outer", "ll_contacts", "T_h_large", "T_z_large", "T_h_small", "contacts_per_particle"]
 
 
+CHECKPOINT_MAGIC = b"GRNCKPT2"  # include/granular/io/checkpoint.hpp
+
+
+def checkpoint_step(path):
+    """The step of a vibrated_mixture checkpoint: the payload starts with the particle count and
+    the step (simulation::save, after the magic and the payload size)."""
+    with open(path, "rb") as f:
+        head = f.read(32)
+    if len(head) < 32 or head[:8] != CHECKPOINT_MAGIC:
+        raise ValueError(f"{path}: not a granular checkpoint (layout {CHECKPOINT_MAGIC.decode()})")
+    return struct.unpack_from("<q", head, 24)[0]
+
+
 def run_state(folder):
-    """(steps, time, dt, outputs_from_time) of the run in folder from its summary, or None."""
-    for name in ("summary.json", "summary.partial.json"):
-        p = os.path.join(folder, name)
-        if os.path.exists(p):
-            s = rp.load_json(p)
-            frm = s.get("files", {}).get("outputs_from", {}).get("time", 0.0)
-            return int(s["steps"]), float(s["time"]), float(s["parameters"]["dt"]), float(frm)
-    return None
+    """(steps, time, dt, outputs_from_time) of the run in folder, from its checkpoint and
+    config.json (both always current, unlike a summary after a hard kill), or None."""
+    ckpt, cfg_path = os.path.join(folder, "checkpoint.bin"), os.path.join(folder, "config.json")
+    if not (os.path.exists(ckpt) and os.path.exists(cfg_path)):
+        return None
+    cfg = rp.load_json(cfg_path)
+    dt, steps = float(cfg["dt"]), checkpoint_step(ckpt)
+    return steps, steps * dt, dt, int(cfg.get("outputs_from_step", 0)) * dt
 
 
 def banked_state(tar_path):
-    """(steps, time) of a banked state, from the summary inside the archive."""
+    """(steps, time) of a banked state, from the checkpoint and config inside the archive."""
     with tarfile.open(tar_path) as t:
-        s = json.load(t.extractfile("summary.partial.json"))
-    return int(s["steps"]), float(s["time"])
+        head = t.extractfile("checkpoint.bin").read(32)
+        cfg = json.load(t.extractfile("config.json"))
+    if head[:8] != CHECKPOINT_MAGIC:
+        raise ValueError(f"{tar_path}: its checkpoint.bin is not a granular checkpoint")
+    steps = struct.unpack_from("<q", head, 24)[0]
+    return steps, steps * float(cfg["dt"])
 
 
 def read_windows(path):
@@ -133,53 +153,81 @@ def series_window(path, t0, t1):
     return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
 
 
+def bank_state(folder, point, store, steps, t_now):
+    """The run's newest checkpoint (with config.json, workflow_args.txt and its newest summary,
+    banked as summary.partial.json) replaces the point's banked state when it is newer."""
+    tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
+    old = banked_state(tar_path) if os.path.exists(tar_path) else None
+    if old is not None and old[0] >= steps:
+        return
+    tmp = tar_path + ".tmp"
+    with tarfile.open(tmp, "w:xz") as t:
+        for name in BANKED_FILES:
+            p = os.path.join(folder, name)
+            if os.path.exists(p):
+                t.add(p, arcname=name)
+        summaries = [os.path.join(folder, n) for n in ("summary.json", "summary.partial.json")
+                     if os.path.exists(os.path.join(folder, n))]
+        if summaries:
+            t.add(max(summaries, key=os.path.getmtime), arcname="summary.partial.json")
+    os.replace(tmp, tar_path)
+    print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
+
+
+def bank_windows(folder, point, args, rows, have, state):
+    """Analyses the run's windows [k W, (k + 1) W) that lie wholly in its dump (from the start of
+    its outputs and t_sample on, up to its checkpoint) and are not yet banked; appends them to rows."""
+    steps, t_now, dt, t_from = state
+    cfg = rp.load_json(os.path.join(folder, "config.json"))
+    first = max(t_from, float(cfg["t_sample"]))
+    k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(t_now / args.window + 1e-9)
+    todo = [(k * args.window, (k + 1) * args.window) for k in range(k0, k1)
+            if (point, round(k * args.window, 6)) not in have]
+    dump = os.path.join(folder, "dump.lammpstrj")
+    if not todo or not os.path.exists(dump):
+        return
+    ll = large_contacts_by_window(dump, dt, todo)
+    series = os.path.join(folder, "series.csv")
+    for t0, t1 in todo:
+        out = rp.window_analysis(folder, args.analyse, dt, t0, t1)
+        a = rp.load_json(os.path.join(out, "summary.json"))
+        rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
+               "psi6": a["psi6"]["mean"], "psi6_local": a.get("psi6_local", {}).get("mean", ""),
+               "psi6_null_p95": (a["psi6"].get("patch_null") or {}).get("p95", ""), "S_max": a["sk"]["peak"]["S"],
+               "ll_contacts": ll[(t0, t1)]}
+        rec.update({k: v for k, v in rp.rdf_peaks(out).items() if k in COLUMNS})
+        rec.update({k: v for k, v in series_window(series, t0, t1).items() if k in COLUMNS})
+        rows.append(rec)
+        have.add((point, round(t0, 6)))
+    print(f"{point}: banked windows {todo[0][0]:g}-{todo[-1][1]:g} s")
+
+
 def bank(args):
     runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series)
     os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
     table = os.path.join(store, "windows.csv")
     rows = read_windows(table)
+    widths = {round(float(r["t1"]) - float(r["t0"]), 9) for r in rows}
+    if widths and widths != {round(args.window, 9)}:
+        raise SystemExit(f"long_runs.py: {table} holds windows of {', '.join(f'{w:g}' for w in sorted(widths))} s; "
+                         f"--window {args.window:g} would mix widths")
     have = {(r["point"], round(float(r["t0"]), 6)) for r in rows}
+    failed = []
     for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
         folder = os.path.join(runs, point)
-        state = run_state(folder)
-        if state is None or not os.path.exists(os.path.join(folder, "checkpoint.bin")):
-            continue
-        steps, t_now, dt, t_from = state
-        cfg = rp.load_json(os.path.join(folder, "config.json"))
-        first = max(t_from, float(cfg["t_sample"]))
-        k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(t_now / args.window + 1e-9)
-        todo = [(k * args.window, (k + 1) * args.window) for k in range(k0, k1)
-                if (point, round(k * args.window, 6)) not in have]
-        dump = os.path.join(folder, "dump.lammpstrj")
-        if todo and os.path.exists(dump):
-            ll = large_contacts_by_window(dump, dt, todo)
-            for t0, t1 in todo:
-                out = rp.window_analysis(folder, args.analyse, dt, t0, t1)
-                a = rp.load_json(os.path.join(out, "summary.json"))
-                rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
-                       "psi6": a["psi6"]["mean"], "psi6_local": a.get("psi6_local", {}).get("mean", ""),
-                       "psi6_null_p95": (a["psi6"].get("patch_null") or {}).get("p95", ""), "S_max": a["sk"]["peak"]["S"],
-                       "ll_contacts": ll[(t0, t1)]}
-                rec.update({k: v for k, v in rp.rdf_peaks(out).items() if k in COLUMNS})
-                rec.update({k: v for k, v in series_window(os.path.join(folder, "series.csv"), t0, t1).items() if k in COLUMNS})
-                rows.append(rec)
-                have.add((point, round(t0, 6)))
-            print(f"{point}: banked windows {todo[0][0]:g}-{todo[-1][1]:g} s")
-        tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
-        old = banked_state(tar_path) if os.path.exists(tar_path) else None
-        if old is None or old[0] < steps:
-            tmp = tar_path + ".tmp"
-            with tarfile.open(tmp, "w:xz") as t:
-                for name in BANKED_FILES:
-                    p = os.path.join(folder, name)
-                    if os.path.exists(p):
-                        t.add(p, arcname=name)
-                newest = max((os.path.join(folder, n) for n in ("summary.json", "summary.partial.json")
-                              if os.path.exists(os.path.join(folder, n))), key=os.path.getmtime)
-                t.add(newest, arcname="summary.partial.json")
-            os.replace(tmp, tar_path)
-            print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
-    write_windows(table, rows)
+        try:
+            state = run_state(folder)
+            if state is None:
+                continue
+            bank_state(folder, point, store, state[0], state[1])  # the state first: it is what the next session needs
+            bank_windows(folder, point, args, rows, have, state)
+        except Exception as e:  # one broken point must not cost the others their bank
+            failed.append(point)
+            print(f"{point}: NOT banked: {e}", file=sys.stderr)
+        write_windows(table, rows)
+    if failed:
+        print(f"long_runs.py: {len(failed)} point(s) not banked: {', '.join(failed)}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -190,10 +238,13 @@ def restore(args):
             continue
         point, tar_path = name[: -len(".tar.xz")], os.path.join(store, name)
         folder = os.path.join(runs, point)
-        here, banked = run_state(folder), banked_state(tar_path)
-        if here is not None and banked is not None and here[0] >= banked[0]:
-            print(f"{point}: the run here (t = {here[1]:g} s) is not older than the bank; kept")
-            continue
+        banked = banked_state(tar_path)
+        ckpt = os.path.join(folder, "checkpoint.bin")
+        if os.path.exists(ckpt):
+            here = checkpoint_step(ckpt)
+            if here >= banked[0]:
+                print(f"{point}: the run here (step {here}) is not older than the bank (step {banked[0]}); kept")
+                continue
         if os.path.isdir(folder) and os.listdir(folder):
             old = folder + ".before-restore"
             if os.path.exists(old):
@@ -202,20 +253,28 @@ def restore(args):
             print(f"{point}: the older run here moved to {old}")
         os.makedirs(folder, exist_ok=True)
         with tarfile.open(tar_path) as t:
-            t.extractall(folder, filter="data") if hasattr(tarfile, "data_filter") else t.extractall(folder)
+            if hasattr(tarfile, "data_filter"):
+                t.extractall(folder, filter="data")
+            else:
+                t.extractall(folder)
         print(f"{point}: restored at t = {banked[1]:g} s")
     return 0
 
 
-def levelled(rows, fifths=5):
-    """Per point: Psi6 over the windows of the 4th and the 5th fifth of the banked span."""
+def fifths(rows, parts=5):
+    """Per point: its banked span and the mean Psi6 over the windows wholly inside the fourth and
+    the fifth fifth of it (None when a fifth holds no window)."""
     out = {}
     for point in sorted({r["point"] for r in rows}):
         w = sorted((float(r["t0"]), float(r["t1"]), float(r["psi6"])) for r in rows if r["point"] == point)
         t_first, t_last = w[0][0], w[-1][1]
-        span = (t_last - t_first) / fifths
-        part = lambda k: [p for t0, t1, p in w if t_first + k * span - 1e-9 <= t0 and t1 <= t_first + (k + 1) * span + 1e-9]
-        out[point] = {"from": t_first, "to": t_last, "windows": len(w), "fourth": part(fifths - 2), "fifth": part(fifths - 1)}
+        span = (t_last - t_first) / parts
+
+        def part(k):
+            lo, hi = t_first + k * span, t_first + (k + 1) * span
+            v = [p for t0, t1, p in w if lo - 1e-9 <= t0 and t1 <= hi + 1e-9]
+            return statistics.fmean(v) if v else None
+        out[point] = {"from": t_first, "to": t_last, "windows": len(w), "fourth": part(parts - 2), "fifth": part(parts - 1)}
     return out
 
 
@@ -224,24 +283,32 @@ def status(args):
     if not rows:
         print(f"no banked windows for {args.series}")
         return 0
-    per = levelled(rows)
-    print(f"{'point':28s} {'banked':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s}")
+    per = fifths(rows)
+    fmt = lambda v: f"{v:15.3f}" if v is not None else f"{'-':>15s}"
+    print(f"{'point':28s} {'banked [s]':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s}")
     groups = {}
     for point, v in per.items():
-        m4 = statistics.fmean(v["fourth"]) if v["fourth"] else float("nan")
-        m5 = statistics.fmean(v["fifth"]) if v["fifth"] else float("nan")
-        print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {m4:15.3f} {m5:15.3f}")
-        groups.setdefault(re.sub(r"_s\d+$", "", point), []).append((m4, m5))
-    print("\nstate points, seeds pooled: levelled off when the 4th and 5th fifths agree within their seed errors")
-    for g, ms in sorted(groups.items()):
-        if len(ms) < 2:
-            print(f"{g:28s} {len(ms)} seed: no seed error")
+        print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])}")
+        groups.setdefault(re.sub(r"_s\d+$", "", point), []).append(v)
+    print("\nstate points, seeds pooled: Psi6 has levelled off when the change from the 4th to the 5th fifth,")
+    print("taken seed by seed over the same span, is within its seed error (issue 12's criterion)")
+    for g, vs in sorted(groups.items()):
+        spans = {(v["from"], v["to"]) for v in vs}
+        if len(spans) > 1:
+            print(f"{g:28s} seeds banked over different spans ({', '.join(f'{a:g}-{b:g}' for a, b in sorted(spans))}): not compared")
             continue
-        a, b = [m[0] for m in ms], [m[1] for m in ms]
-        ea, eb = statistics.stdev(a) / math.sqrt(len(a)), statistics.stdev(b) / math.sqrt(len(b))
-        d, e = statistics.fmean(b) - statistics.fmean(a), math.hypot(ea, eb)
-        print(f"{g:28s} {len(ms)} seeds: Psi6 {statistics.fmean(a):.3f} +- {ea:.3f} -> {statistics.fmean(b):.3f} +- {eb:.3f}: "
-              f"{'levelled off' if abs(d) <= e else 'still moving'} (difference {d:+.3f} +- {e:.3f})")
+        if any(v["fourth"] is None or v["fifth"] is None for v in vs):
+            print(f"{g:28s} not enough windows")
+            continue
+        if len(vs) < 2:
+            print(f"{g:28s} 1 seed: no seed error")
+            continue
+        d = [v["fifth"] - v["fourth"] for v in vs]
+        m, e = statistics.fmean(d), statistics.stdev(d) / math.sqrt(len(d))
+        a = statistics.fmean(v["fifth"] for v in vs)
+        ea = statistics.stdev([v["fifth"] for v in vs]) / math.sqrt(len(vs))
+        print(f"{g:28s} {len(vs)} seeds, {vs[0]['from']:g}-{vs[0]['to']:g} s: Psi6 in the last fifth {a:.3f} +- {ea:.3f}; "
+              f"change from the 4th {m:+.3f} +- {e:.3f}: {'levelled off' if abs(m) <= e else 'still moving'}")
     return 0
 
 
@@ -286,7 +353,7 @@ def main(argv=None):
     ap.add_argument("command", choices=("bank", "restore", "status", "plot"))
     ap.add_argument("--series", required=True)
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
-    ap.add_argument("--window", type=float, default=5.0, help="window width W [s] (bank)")
+    ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:

@@ -143,6 +143,10 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   const bool resuming = !resume_dir.empty();
+  if (fresh_outputs && !resuming) {
+    std::cerr << "vibrated_mixture: refused: --fresh-outputs continues a run: it needs --resume DIR\n";
+    return 2;
+  }
   std::vector<std::string> warnings;
   slab_counts n;
   std::optional<sim_t> sim;
@@ -166,24 +170,25 @@ int main(int argc, char** argv) {
       n = validate(c, warnings, unsafe_dt);
     }
     sim.emplace(make_simulation(c, std::move(p), resuming));
-    if (fresh_outputs && !resuming) throw invalid_parameter("--fresh-outputs continues a run: it needs --resume DIR");
     if (resuming) {
-      if (fresh_outputs) { // a refused resume below leaves at most empty outputs, which a retry may replace
+      if (fresh_outputs)
         for (const auto& f : outputs)
           if (std::filesystem::exists(dir.file(f)) && std::filesystem::file_size(dir.file(f)) > 0)
             throw invalid_parameter("--fresh-outputs: " + dir.file(f).string() +
                                     " exists and is not empty; it would be replaced (move it away first, or resume without --fresh-outputs)");
-        dir.resume_with_new_outputs(outputs, *sim, st);
+      const auto sizes = dir.load(outputs, *sim, st); // nothing opened yet: a refusal below leaves the directory as it was
+      if (sim->time() > c.t_end + 0.5 * c.dt)
+        throw invalid_parameter("t-end = " + detail::num(c.t_end) + " s is before the checkpoint at t = " + detail::num(sim->time()) + " s");
+      if (fresh_outputs) {
+        dir.open_new_outputs(outputs);
         c.outputs_from_step = sim->step_count();
         std::fputs(series_header, dir.output(0));
       } else {
         if (const auto gone = dir.missing(outputs); !gone.empty())
           throw invalid_parameter("--resume " + resume_dir + ": " + gone.front() +
-                                  " is missing; to continue from checkpoint.bin and config.json alone, add --fresh-outputs (the outputs then start at the checkpoint's step)");
-        dir.resume(outputs, *sim, st);
+                                  " is missing; to continue from checkpoint.bin and config.json alone, move the other outputs away and add --fresh-outputs (the outputs then start at the checkpoint's step)");
+        dir.reopen_outputs(outputs, sizes);
       }
-      if (sim->time() > c.t_end + 0.5 * c.dt)
-        throw invalid_parameter("t-end = " + detail::num(c.t_end) + " s is before the checkpoint at t = " + detail::num(sim->time()) + " s");
       std::filesystem::remove(dir.file("summary.json"));
     } else {
       dir.start(outputs, {"summary.json", "summary.partial.json", "checkpoint.bin", "snapshot_end.png", "fault.json"});
@@ -207,7 +212,9 @@ int main(int argc, char** argv) {
   const double wall_before = st.wall_seconds;
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
   auto checkpoint = [&] { st.wall_seconds = wall_before + elapsed(); dir.checkpoint(*sim, st); };
-  if (!resuming) checkpoint(); // the state at step 0: a sentinel always has a good state to point to
+  // the state at step 0 (a sentinel always has a good state to point to); for fresh outputs,
+  // the checkpoint's recorded lengths become those of the new outputs at once
+  if (!resuming || fresh_outputs) checkpoint();
   std::int64_t last_good_step = sim->step_count();
   const real window = c.t_sample - 0.5 * c.dt, forever = std::numeric_limits<real>::infinity();
   auto sample = [&](const sim_t& s) {

@@ -175,13 +175,19 @@ check "cmp -s '$T/ffu/dump.lammpstrj' '$T/ffp/dump.lammpstrj' && cmp -s '$T/ffu/
 refuse bad_free_flight "free-flight .jump. is not step.skip" --free-flight jump
 
 # 15. A run moved elsewhere with checkpoint.bin and config.json alone: --resume refuses it by
-#     naming the missing output and the flag; --resume --fresh-outputs continues it, and its
-#     series.csv and dump are exactly the uninterrupted run's rows and frames after the
-#     checkpoint, its summary the same physics. Outputs that exist are never replaced.
+#     naming the missing output and the flag; --resume --fresh-outputs with a t_end before the
+#     checkpoint is refused before anything is written; --resume --fresh-outputs continues it, and
+#     its series.csv and dump are exactly the uninterrupted run's rows and frames after the
+#     checkpoint, its summary the same physics; outputs that exist are never replaced; a plain
+#     resume of the continued run goes on as the run made that long in one go; an output shorter
+#     than its checkpoint records is refused, not padded.
 "$V" --out "$T/mvsrc" "${SHORT[@]}" --stop-after-steps 9000 2>/dev/null
 mkdir "$T/mv" && cp "$T/mvsrc/config.json" "$T/mvsrc/checkpoint.bin" "$T/mv/"
 "$V" --resume "$T/mv" 2>"$T/mv.err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'series.csv is missing.*--fresh-outputs' '$T/mv.err'" "resume without outputs not refused by name (rc $rc): $(cat "$T/mv.err")"
+"$V" --resume "$T/mv" --fresh-outputs --t-end 0.0025 2>"$T/mv.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'is before the checkpoint' '$T/mv.err' && [ ! -e '$T/mv/series.csv' ] && [ ! -e '$T/mv/dump.lammpstrj' ]" \
+  "a refused --fresh-outputs resume wrote outputs (rc $rc): $(cat "$T/mv.err"; ls "$T/mv")"
 "$V" --resume "$T/mv" --fresh-outputs 2>"$T/mv.err"; rc=$?
 check "[ $rc -eq 0 ] && $PY - '$T/a' '$T/mv' <<'PYEOF'
 import json, sys
@@ -190,9 +196,9 @@ def frames(path):
     text = open(path).read()
     return {int(f.split(chr(10))[1]): f for f in text.split('ITEM: TIMESTEP')[1:]}
 fa, fm = frames(a + '/dump.lammpstrj'), frames(m + '/dump.lammpstrj')
-assert fm and min(fm) > 9000 and fm == {k: v for k, v in fa.items() if k > 9000}, (sorted(fa), sorted(fm))
+assert fm and min(fm) == 10000 and fm == {k: v for k, v in fa.items() if k > 9000}, (sorted(fa), sorted(fm))
 ra, rm = open(a + '/series.csv').read().splitlines(), open(m + '/series.csv').read().splitlines()
-assert rm[0] == ra[0] and rm[1:] == [r for r in ra[1:] if float(r.split(',')[0]) > 9000 * 3e-7 + 1e-12], (len(ra), len(rm))
+assert len(rm) > 1 and rm[0] == ra[0] and rm[1:] == [r for r in ra[1:] if float(r.split(',')[0]) > 9000 * 3e-7 + 1e-12], (len(ra), len(rm))
 sa, sm = json.load(open(a + '/summary.json')), json.load(open(m + '/summary.json'))
 assert sm['files']['outputs_from']['step'] == 9000 and sm['parameters']['outputs_from_step'] == 9000
 for s in (sa, sm):
@@ -206,6 +212,18 @@ cp "$T/mv/series.csv" "$T/mv.series"
 "$V" --resume "$T/mv" --fresh-outputs --t-end 0.009 2>"$T/mv2.err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'series.csv exists and is not empty' '$T/mv2.err' && cmp -s '$T/mv/series.csv' '$T/mv.series'" \
   "--fresh-outputs replaced existing outputs (rc $rc): $(cat "$T/mv2.err")"
+"$V" --resume "$T/mv" --t-end 0.009 2>"$T/mv3.err"; rc=$?
+check "[ $rc -eq 0 ] && $PY - '$T/long' '$T/mv' <<'PYEOF'
+import sys
+def frames(path):
+    return {int(f.split(chr(10))[1]): f for f in open(path).read().split('ITEM: TIMESTEP')[1:]}
+fl, fm = frames(sys.argv[1] + '/dump.lammpstrj'), frames(sys.argv[2] + '/dump.lammpstrj')
+assert fm == {k: v for k, v in fl.items() if 9000 < k <= 30000}, (sorted(fl), sorted(fm))
+PYEOF" "a plain resume of a continued run differs from the long run (rc $rc): $(tail -1 "$T/mv3.err")"
+cp -r "$T/a" "$T/trunc" && truncate -s 100 "$T/trunc/series.csv"
+"$V" --resume "$T/trunc" --t-end 0.008 2>"$T/trunc.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'fewer than the' '$T/trunc.err' && [ \$(stat -c %s '$T/trunc/series.csv') -eq 100 ]" \
+  "an output shorter than its checkpoint records was not refused (rc $rc): $(cat "$T/trunc.err")"
 refuse fresh_without_resume "fresh-outputs continues a run: it needs --resume" --fresh-outputs
 
 finish

@@ -171,10 +171,21 @@ import sys
 def frames(path):
     return {int(f.split(chr(10))[1]): f for f in open(path).read().split('ITEM: TIMESTEP')[1:]}
 ref, cont = frames(sys.argv[1]), frames(sys.argv[2])
-first = min(cont)
-assert cont and cont == {k: v for k, v in ref.items() if k >= first} and first > max(ref) // 2, (sorted(ref), sorted(cont))
+# the bank was at 0.006 s = step 15000; frames every 1000 steps
+assert cont and min(cont) == 16000 and cont == {k: v for k, v in ref.items() if k > 15000}, (sorted(ref), sorted(cont))
 PYEOF" "the continued point's frames differ from one uninterrupted run"
+"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank2.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' <<'PYEOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+t0 = sorted(float(r['t0']) for r in rows if r['point'] == 'pl0.2_ps0.8')
+assert t0 == [0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007], t0
+PYEOF" "bank of the continued point (its outputs from 0.006 s on) (rc $rc): $(tail -3 "$T/bank2.out")"
+"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --window 0.002 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank3.out" 2>&1; rc=$?
+check "[ $rc -ne 0 ] && grep -q 'would mix widths' '$T/bank3.out'" "a bank with another window width was not refused (rc $rc)"
+"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore2.out" 2>&1
+check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the bank (step 20000); kept' '$T/restore2.out'" "restore over a run as new as the bank: $(cat "$T/restore2.out")"
 "${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && grep -q 'pl0.55_ps0.6' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
+check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
 finish

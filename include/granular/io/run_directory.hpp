@@ -53,6 +53,14 @@ public:
   /// order checkpoint() saved them), then opens the outputs cut back to their checkpointed length.
   template <class... States>
   void resume(const std::vector<std::string>& outputs, States&... states) {
+    reopen_outputs(outputs, load(outputs, states...));
+  }
+
+  /// Reads the checkpoint into `states`; returns the outputs' lengths it records (one per
+  /// output: a checkpoint of another program's layout is refused). Opens nothing, so a caller
+  /// that refuses the resume after looking at the state leaves the directory as it was.
+  template <class... States>
+  std::vector<std::int64_t> load(const std::vector<std::string>& outputs, States&... states) {
     checkpoint_reader r(file(checkpoint_name).string());
     (states.load(r), ...);
     std::vector<std::int64_t> sizes;
@@ -60,22 +68,27 @@ public:
     if (sizes.size() != outputs.size())
       throw checkpoint_error("checkpoint '" + file(checkpoint_name).string() + "' records " +
                              std::to_string(sizes.size()) + " outputs, the run has " + std::to_string(outputs.size()));
+    return sizes;
+  }
+
+  /// Opens the outputs cut back to the lengths a checkpoint recorded. An output shorter than
+  /// its recorded length is not this run's (cutting "back" would pad it with zeros): refused.
+  void reopen_outputs(const std::vector<std::string>& outputs, const std::vector<std::int64_t>& sizes) {
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+      const auto have = std::filesystem::file_size(file(outputs[k]));
+      if (have < static_cast<std::uintmax_t>(sizes[k]))
+        throw checkpoint_error(file(outputs[k]).string() + " holds " + std::to_string(have) + " bytes, fewer than the " +
+                               std::to_string(sizes[k]) + " its checkpoint records: it is not the output of this checkpoint's run");
+    }
     for (std::size_t k = 0; k < outputs.size(); ++k)
       std::filesystem::resize_file(file(outputs[k]), static_cast<std::uintmax_t>(sizes[k]));
     open(outputs, "a");
   }
 
-  /// Continues a run whose earlier outputs are not here (it moved to another machine with its
-  /// checkpoint alone, the outputs so far archived or analysed elsewhere): reads the checkpoint
-  /// into `states`, then opens the outputs empty, to be written from the checkpoint's step on.
-  template <class... States>
-  void resume_with_new_outputs(const std::vector<std::string>& outputs, States&... states) {
-    checkpoint_reader r(file(checkpoint_name).string());
-    (states.load(r), ...);
-    std::vector<std::int64_t> sizes; // the old outputs' lengths: read to keep the archive in step
-    r.get(sizes);
-    open(outputs, "w");
-  }
+  /// Opens the outputs empty, for a run continued from its checkpoint alone (moved to another
+  /// machine, the outputs so far archived or analysed elsewhere); the caller writes a checkpoint
+  /// at once, so that the recorded lengths are those of the new outputs.
+  void open_new_outputs(const std::vector<std::string>& outputs) { open(outputs, "w"); }
 
   /// The outputs of `outputs` that are not in the directory (resume() needs every one).
   std::vector<std::string> missing(const std::vector<std::string>& outputs) const {

@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""Summary of free_flight_paired's per-pair lines (one or more logs, pooled): for T_h small,
+T_h large and pair contacts, the mean of skip/step - 1 over the pairs, its standard error, and
+the lag-1 autocorrelation of successive pairs of each chain (pairs start 0.02 s apart on one
+chain, so their slow state overlaps; a correlation near 0 means the standard error stands),
+and the standard error from batch means of 8 successive pairs as a check.
+
+    /usr/bin/python3 benchmarks/free_flight/paired_summary.py docs/free-flight/paired_seed2.txt docs/free-flight/paired_seed3.txt
+"""
+import math
+import re
+import statistics
+import sys
+
+PATTERNS = {"T_h small": r"T_h small step \S+ skip \S+ \(([-+\d.]+)%\)", "T_h large": r"T_h large ([-+\d.]+)%",
+            "pair contacts": r"pair contacts ([-+\d.]+)%"}
+
+
+def lag1(v):
+    m = statistics.fmean(v)
+    den = sum((x - m) ** 2 for x in v)
+    return sum((a - m) * (b - m) for a, b in zip(v, v[1:])) / den if den > 0 else float("nan")
+
+
+def main(paths):
+    if not paths:
+        print(__doc__)
+        return 2
+    chains = [open(p).read() for p in paths]
+    for key, rx in PATTERNS.items():
+        per = [[float(m.group(1)) for m in re.finditer(rx, c)] for c in chains]
+        allv = [x for c in per for x in c]
+        if len(allv) < 2:
+            print(f"{key}: fewer than 2 pairs")
+            continue
+        m, e = statistics.fmean(allv), statistics.stdev(allv) / math.sqrt(len(allv))
+        rho = statistics.fmean(lag1(c) for c in per if len(c) > 2)
+        batches = [statistics.fmean(c[i:i + 8]) for c in per for i in range(0, len(c) - 7, 8)]
+        eb = statistics.stdev(batches) / math.sqrt(len(batches)) if len(batches) > 1 else float("nan")
+        print(f"{key:14s} skip/step - 1 = {m:+.3f}% +- {e:.3f}% over {len(allv)} pairs (z {m / e:+.2f}); "
+              f"lag-1 correlation {rho:+.2f}; batch-means error {eb:.3f}% ({len(batches)} batches of 8)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
