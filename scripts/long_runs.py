@@ -32,6 +32,7 @@ import os
 import re
 import statistics
 import struct
+import subprocess
 import sys
 import tarfile
 
@@ -100,51 +101,75 @@ def write_windows(path, rows):
     os.replace(tmp, path)
 
 
-def large_contacts_by_window(dump, dt, windows, tol=1.02):
-    """{(t0, t1): mean large-large contacts per large sphere} over the dump's frames, in one pass."""
+def large_contacts(block, tol=1.02):
+    """Large-large contacts per large sphere (type 1; 3D centre distance < tol (R_i + R_j), x and
+    y periodic) in one dump frame's text."""
+    lines = block.split("\n")
+    heads = {l.split(":", 1)[1].strip(): i for i, l in enumerate(lines) if l.startswith("ITEM:")}
+    box_at = next(i for k, i in heads.items() if k.startswith("BOX"))
+    atoms_key = next(k for k in heads if k.startswith("ATOMS"))
+    cols = {c: i for i, c in enumerate(atoms_key.split()[1:])}
+    lx, ly = (float(lines[box_at + 1 + a].split()[1]) - float(lines[box_at + 1 + a].split()[0]) for a in (0, 1))
+    rows = [l.split() for l in lines[heads[atoms_key] + 1:] if l.strip()]
+    a = np.array([(r[cols["x"]], r[cols["y"]], r[cols["z"]], r[cols["radius"]]) for r in rows if r[cols["type"]] == "1"],
+                 dtype=float)
+    if len(a) == 0:
+        return float("nan")
+    x, y, z, rad = a.T
+    dx, dy, dz = x[:, None] - x[None, :], y[:, None] - y[None, :], z[:, None] - z[None, :]
+    dx -= lx * np.round(dx / lx)
+    dy -= ly * np.round(dy / ly)
+    touch = (np.sqrt(dx * dx + dy * dy + dz * dz) < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
+    return touch.sum() / len(x)
+
+
+def split_windows(dump, dt, windows, out_dir):
+    """One pass over the dump: the frames of each window [t0, t1) go to out_dir/<t0>-<t1>.lammpstrj,
+    and their large-large contacts are averaged. Reading stops at the first frame at or past the
+    last window's end, so the part of a dump that a running program is still writing is never
+    read. Returns ({window: file}, {window: mean contacts})."""
+    os.makedirs(out_dir, exist_ok=True)
+    files = {w: os.path.join(out_dir, f"t{w[0]:g}-{w[1]:g}.lammpstrj") for w in windows}
+    handles = {w: open(f, "w") for w, f in files.items()}
     counts = {w: [] for w in windows}
+    end = max(w[1] for w in windows)
 
-    def finish(frame):
-        if frame is None or not frame["rows"] or frame["box"] is None:
-            return
-        a = np.array(frame["rows"], dtype=float)
-        x, y, z, rad = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
-        lx, ly = frame["box"]
-        dx = x[:, None] - x[None, :]
-        dy = y[:, None] - y[None, :]
-        dx -= lx * np.round(dx / lx)
-        dy -= ly * np.round(dy / ly)
-        dz = z[:, None] - z[None, :]
-        r = np.sqrt(dx * dx + dy * dy + dz * dz)
-        touch = (r < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
-        counts[frame["window"]].append(touch.sum() / len(x))
+    def finish(block):
+        if not block:
+            return True
+        t = int(block.split("\n", 2)[1]) * dt
+        if t >= end - 1e-9:
+            return False
+        w = next((w for w in windows if w[0] - 1e-9 <= t < w[1] - 1e-9), None)
+        if w is not None:
+            handles[w].write(block)
+            counts[w].append(large_contacts(block))
+        return True
 
-    frame, item, cols, box = None, "", {}, []
-    with open(dump) as f:
-        for line in f:
-            if line.startswith("ITEM:"):
-                item = line[6:].strip()
-                if item.startswith("ATOMS"):
-                    cols = {c: i for i, c in enumerate(item.split()[1:])}
-                elif item.startswith("BOX"):
-                    box = []
-                continue
-            if item == "TIMESTEP":
-                finish(frame)
-                t = int(line) * dt
-                w = next((w for w in windows if w[0] - 1e-9 <= t < w[1] - 1e-9), None)
-                frame = {"rows": [], "box": None, "window": w} if w else None
-            elif item.startswith("BOX"):
-                lo, hi = (float(v) for v in line.split()[:2])
-                box.append(hi - lo)
-                if frame is not None and len(box) == 2:
-                    frame["box"] = tuple(box)
-            elif item.startswith("ATOMS") and frame is not None:
-                v = line.split()
-                if v[cols["type"]] == "1":
-                    frame["rows"].append((v[cols["x"]], v[cols["y"]], v[cols["z"]], v[cols["radius"]]))
-    finish(frame)
-    return {w: (float(np.mean(c)) if c else float("nan")) for w, c in counts.items()}
+    try:
+        block = []
+        with open(dump) as f:
+            for line in f:
+                if line.startswith("ITEM: TIMESTEP") and block:
+                    if not finish("".join(block)):
+                        block = []
+                        break
+                    block = []
+                block.append(line)
+        if block:
+            finish("".join(block))
+    finally:
+        for h in handles.values():
+            h.close()
+    return files, {w: (float(np.mean(c)) if c else float("nan")) for w, c in counts.items()}
+
+
+def window_analysis(folder, analyse, frames_file, dt, t0, t1):
+    """structure_analysis of one window's frames (cached in folder/windows/ like reproduction.py's)."""
+    out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}")
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        subprocess.run([analyse, "--type", "1", "--dt", repr(dt), "--quiet", "--out", out, frames_file], check=True)
+    return out
 
 
 def series_window(path, t0, t1):
@@ -186,10 +211,11 @@ def bank_windows(folder, point, args, rows, have, state):
     dump = os.path.join(folder, "dump.lammpstrj")
     if not todo or not os.path.exists(dump):
         return
-    ll = large_contacts_by_window(dump, dt, todo)
+    files, ll = split_windows(dump, dt, todo, os.path.join(folder, "windows", "frames"))
     series = os.path.join(folder, "series.csv")
     for t0, t1 in todo:
-        out = rp.window_analysis(folder, args.analyse, dt, t0, t1)
+        out = window_analysis(folder, args.analyse, files[(t0, t1)], dt, t0, t1)
+        os.remove(files[(t0, t1)])
         a = rp.load_json(os.path.join(out, "summary.json"))
         rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
                "psi6": a["psi6"]["mean"], "psi6_local": a.get("psi6_local", {}).get("mean", ""),
