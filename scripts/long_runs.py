@@ -25,6 +25,7 @@ criterion). A run stopped in the middle of a window loses that window (its next 
 starts after it): let the runs end on a whole window, as a t_end in whole seconds does.
 """
 import argparse
+import collections
 import csv
 import json
 import math
@@ -32,7 +33,6 @@ import os
 import re
 import statistics
 import struct
-import subprocess
 import sys
 import tarfile
 
@@ -51,35 +51,40 @@ COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95",
 CHECKPOINT_MAGIC = b"GRNCKPT2"  # include/granular/io/checkpoint.hpp
 
 
-def checkpoint_step(path):
-    """The step of a vibrated_mixture checkpoint: the payload starts with the particle count and
-    the step (simulation::save, after the magic and the payload size)."""
-    with open(path, "rb") as f:
-        head = f.read(32)
+def header_step(head, where):
+    """The step in the first 32 bytes of a vibrated_mixture checkpoint: the payload starts with
+    the particle count and the step (simulation::save, after the magic and the payload size)."""
     if len(head) < 32 or head[:8] != CHECKPOINT_MAGIC:
-        raise ValueError(f"{path}: not a granular checkpoint (layout {CHECKPOINT_MAGIC.decode()})")
+        raise ValueError(f"{where}: not a granular checkpoint (layout {CHECKPOINT_MAGIC.decode()})")
     return struct.unpack_from("<q", head, 24)[0]
 
 
+def checkpoint_step(path):
+    with open(path, "rb") as f:
+        return header_step(f.read(32), path)
+
+
+# A run as the bank sees it: the step and time of its checkpoint, dt, where its outputs start
+# (outputs_from_step in config.json, in seconds) and where its sampling starts (t_sample).
+RunState = collections.namedtuple("RunState", "steps time dt outputs_from t_sample")
+
+
 def run_state(folder):
-    """(steps, time, dt, outputs_from_time) of the run in folder, from its checkpoint and
-    config.json (both always current, unlike a summary after a hard kill), or None."""
+    """The RunState of the run in folder, from its checkpoint and config.json (both always
+    current, unlike a summary after a hard kill), or None."""
     ckpt, cfg_path = os.path.join(folder, "checkpoint.bin"), os.path.join(folder, "config.json")
     if not (os.path.exists(ckpt) and os.path.exists(cfg_path)):
         return None
     cfg = rp.load_json(cfg_path)
     dt, steps = float(cfg["dt"]), checkpoint_step(ckpt)
-    return steps, steps * dt, dt, int(cfg.get("outputs_from_step", 0)) * dt
+    return RunState(steps, steps * dt, dt, int(cfg.get("outputs_from_step", 0)) * dt, float(cfg["t_sample"]))
 
 
 def banked_state(tar_path):
     """(steps, time) of a banked state, from the checkpoint and config inside the archive."""
     with tarfile.open(tar_path) as t:
-        head = t.extractfile("checkpoint.bin").read(32)
+        steps = header_step(t.extractfile("checkpoint.bin").read(32), f"{tar_path}: checkpoint.bin")
         cfg = json.load(t.extractfile("config.json"))
-    if head[:8] != CHECKPOINT_MAGIC:
-        raise ValueError(f"{tar_path}: its checkpoint.bin is not a granular checkpoint")
-    steps = struct.unpack_from("<q", head, 24)[0]
     return steps, steps * float(cfg["dt"])
 
 
@@ -101,9 +106,8 @@ def write_windows(path, rows):
     os.replace(tmp, path)
 
 
-def large_contacts(block, tol=1.02):
-    """Large-large contacts per large sphere (type 1; 3D centre distance < tol (R_i + R_j), x and
-    y periodic) in one dump frame's text."""
+def large_contacts(block):
+    """Large-large contacts per large sphere (type 1) in one dump frame's text."""
     lines = block.split("\n")
     heads = {l.split(":", 1)[1].strip(): i for i, l in enumerate(lines) if l.startswith("ITEM:")}
     box_at = next(i for k, i in heads.items() if k.startswith("BOX"))
@@ -113,14 +117,7 @@ def large_contacts(block, tol=1.02):
     rows = [l.split() for l in lines[heads[atoms_key] + 1:] if l.strip()]
     a = np.array([(r[cols["x"]], r[cols["y"]], r[cols["z"]], r[cols["radius"]]) for r in rows if r[cols["type"]] == "1"],
                  dtype=float)
-    if len(a) == 0:
-        return float("nan")
-    x, y, z, rad = a.T
-    dx, dy, dz = x[:, None] - x[None, :], y[:, None] - y[None, :], z[:, None] - z[None, :]
-    dx -= lx * np.round(dx / lx)
-    dy -= ly * np.round(dy / ly)
-    touch = (np.sqrt(dx * dx + dy * dy + dz * dz) < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
-    return touch.sum() / len(x)
+    return rp.frame_large_contacts(*a.T, lx, ly) if len(a) else float("nan")
 
 
 def split_windows(dump, dt, windows, out_dir):
@@ -164,20 +161,6 @@ def split_windows(dump, dt, windows, out_dir):
     return files, {w: (float(np.mean(c)) if c else float("nan")) for w, c in counts.items()}
 
 
-def window_analysis(folder, analyse, frames_file, dt, t0, t1):
-    """structure_analysis of one window's frames (cached in folder/windows/ like reproduction.py's)."""
-    out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}")
-    if not os.path.exists(os.path.join(out, "summary.json")):
-        subprocess.run([analyse, "--type", "1", "--dt", repr(dt), "--quiet", "--out", out, frames_file], check=True)
-    return out
-
-
-def series_window(path, t0, t1):
-    d = rp.read_csv(path)
-    sel = (d["time"] >= t0 - 1e-9) & (d["time"] < t1 - 1e-9)
-    return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
-
-
 def bank_state(folder, point, store, steps, t_now):
     """The run's newest checkpoint (with config.json, workflow_args.txt and its newest summary,
     banked as summary.partial.json) replaces the point's banked state when it is newer."""
@@ -202,10 +185,9 @@ def bank_state(folder, point, store, steps, t_now):
 def bank_windows(folder, point, args, rows, have, state):
     """Analyses the run's windows [k W, (k + 1) W) that lie wholly in its dump (from the start of
     its outputs and t_sample on, up to its checkpoint) and are not yet banked; appends them to rows."""
-    steps, t_now, dt, t_from = state
-    cfg = rp.load_json(os.path.join(folder, "config.json"))
-    first = max(t_from, float(cfg["t_sample"]))
-    k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(t_now / args.window + 1e-9)
+    dt = state.dt
+    first = max(state.outputs_from, state.t_sample)
+    k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(state.time / args.window + 1e-9)
     todo = [(k * args.window, (k + 1) * args.window) for k in range(k0, k1)
             if (point, round(k * args.window, 6)) not in have]
     dump = os.path.join(folder, "dump.lammpstrj")
@@ -214,7 +196,7 @@ def bank_windows(folder, point, args, rows, have, state):
     files, ll = split_windows(dump, dt, todo, os.path.join(folder, "windows", "frames"))
     series = os.path.join(folder, "series.csv")
     for t0, t1 in todo:
-        out = window_analysis(folder, args.analyse, files[(t0, t1)], dt, t0, t1)
+        out = rp.window_analysis(folder, args.analyse, dt, t0, t1, dump=files[(t0, t1)])
         os.remove(files[(t0, t1)])
         a = rp.load_json(os.path.join(out, "summary.json"))
         rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
@@ -222,7 +204,7 @@ def bank_windows(folder, point, args, rows, have, state):
                "psi6_null_p95": (a["psi6"].get("patch_null") or {}).get("p95", ""), "S_max": a["sk"]["peak"]["S"],
                "ll_contacts": ll[(t0, t1)]}
         rec.update({k: v for k, v in rp.rdf_peaks(out).items() if k in COLUMNS})
-        rec.update({k: v for k, v in series_window(series, t0, t1).items() if k in COLUMNS})
+        rec.update({k: v for k, v in rp.series_window(series, t0, t1).items() if k in COLUMNS})
         rows.append(rec)
         have.add((point, round(t0, 6)))
     print(f"{point}: banked windows {todo[0][0]:g}-{todo[-1][1]:g} s")
@@ -245,7 +227,7 @@ def bank(args):
             state = run_state(folder)
             if state is None:
                 continue
-            bank_state(folder, point, store, state[0], state[1])  # the state first: it is what the next session needs
+            bank_state(folder, point, store, state.steps, state.time)  # the state first: it is what the next session needs
             bank_windows(folder, point, args, rows, have, state)
         except Exception as e:  # one broken point must not cost the others their bank
             failed.append(point)

@@ -91,16 +91,36 @@ def points_of(runs, series):
     return out
 
 
-def window_analysis(folder, analyse, dt, t0, t1, last=False):
+def window_analysis(folder, analyse, dt, t0, t1, last=False, dump=None):
     """structure_analysis of the dump frames with t0 <= t < t1 (t <= t1 if last), cached in
-    windows/."""
+    windows/; `dump` (default: the run's dump.lammpstrj) may be a file of those frames alone."""
     out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}" + ("-final" if last else ""))
     if not os.path.exists(os.path.join(out, "summary.json")):
         cmd = [analyse, "--type", "1", "--dt", repr(dt), "--from", str(round(t0 / dt)),
                "--to", str(round(t1 / dt) - (0 if last else 1)), "--quiet", "--out", out,
-               os.path.join(folder, "dump.lammpstrj")]
+               dump or os.path.join(folder, "dump.lammpstrj")]
         subprocess.run(cmd, check=True)
     return out
+
+
+def series_window(path, t0, t1):
+    """Means of the series.csv columns over t0 <= time < t1."""
+    d = read_csv(path)
+    sel = (d["time"] >= t0 - 1e-12) & (d["time"] < t1 - 1e-12)
+    return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
+
+
+def frame_large_contacts(x, y, z, rad, lx, ly, tol=1.02):
+    """Large-large contacts per large sphere in one frame: 3D centre distance < tol (R_i + R_j),
+    x and y periodic with box sides lx, ly."""
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    dx -= lx * np.round(dx / lx)
+    dy -= ly * np.round(dy / ly)
+    dz = z[:, None] - z[None, :]
+    r = np.sqrt(dx * dx + dy * dy + dz * dz)
+    touch = (r < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
+    return touch.sum() / len(x)
 
 
 def draw_data_file(ax, path, title):
@@ -137,15 +157,7 @@ def large_contacts(dump, step_from, step_to=None, tol=1.02):
             return
         a = np.array(frame["rows"], dtype=float)
         x, y, z, rad = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
-        lx, ly = frame["box"]
-        dx = x[:, None] - x[None, :]
-        dy = y[:, None] - y[None, :]
-        dx -= lx * np.round(dx / lx)
-        dy -= ly * np.round(dy / ly)
-        dz = z[:, None] - z[None, :]
-        r = np.sqrt(dx * dx + dy * dy + dz * dz)
-        touch = (r < tol * (rad[:, None] + rad[None, :])) & ~np.eye(len(x), dtype=bool)
-        counts.append(touch.sum() / len(x))
+        counts.append(frame_large_contacts(x, y, z, rad, *frame["box"], tol=tol))
         heights.append(z.mean())
 
     frame, item, cols, box = None, None, None, []

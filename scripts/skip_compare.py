@@ -29,13 +29,6 @@ KEYS = [("g_contact", "contact peak of g(R)"), ("psi6", "global Psi6"), ("psi6_l
         ("contacts_per_particle", "contacts per particle")]
 
 
-def series_window(path, t0, t1):
-    """Means of the series.csv columns over t0 <= time < t1."""
-    d = rp.read_csv(path)
-    sel = (d["time"] >= t0 - 1e-12) & (d["time"] < t1 - 1e-12)
-    return {k: float(v[sel].mean()) for k, v in d.items() if k != "time" and sel.any()}
-
-
 @functools.lru_cache(maxsize=None)
 def windows(folder, analyse, t0=3.0, t1=5.0):
     """Observables of each 1 s window of [t0, t1]."""
@@ -51,7 +44,7 @@ def windows(folder, analyse, t0=3.0, t1=5.0):
         rec.update(rp.rdf_peaks(wdir))
         rec["ll_contacts"], _ = rp.large_contacts(os.path.join(folder, "dump.lammpstrj"), round(w0 / dt),
                                                   round((w0 + 1) / dt) - (0 if last else 1))
-        m = series_window(os.path.join(folder, "series.csv"), float(w0), float(w0 + 1))
+        m = rp.series_window(os.path.join(folder, "series.csv"), float(w0), float(w0 + 1))
         for k in ("T_h_large", "T_z_large", "T_h_small", "contacts_per_particle"):
             rec[k] = m.get(k, float("nan"))
         out.append(rec)

@@ -114,6 +114,6 @@ int main(int argc, char** argv) {
                 100 * rel[q].error(), rel[q].mean() / rel[q].error());
   std::printf("\nT_h small, skip/step - 1 against time since the start of the span:\n");
   for (std::size_t c = 0; c < bins; ++c)
-    std::printf("  %6.4f-%6.4f s: %+.3f%% +- %.3f%%\n", static_cast<double>(c * per_bin * sample_every) * 4e-7,
-                static_cast<double>((c + 1) * per_bin * sample_every) * 4e-7, 100 * by_time[c].mean(), 100 * by_time[c].error());
+    std::printf("  %6.4f-%6.4f s: %+.3f%% +- %.3f%%\n", static_cast<double>(c * per_bin * sample_every) * chain.dt(),
+                static_cast<double>((c + 1) * per_bin * sample_every) * chain.dt(), 100 * by_time[c].mean(), 100 * by_time[c].error());
 }
