@@ -75,6 +75,8 @@ slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bo
   if (c.wall_motion != "sin" && c.wall_motion != "lammps-wiggle") fail("wall-motion '" + c.wall_motion + "' is not sin|lammps-wiggle");
   if (c.init != "random" && c.init != "separated") fail("init '" + c.init + "' is not random|separated");
   if (c.free_flight != "step" && c.free_flight != "skip") fail("free-flight '" + c.free_flight + "' is not step|skip");
+  if (c.spatial_order < 0) fail("spatial-order = " + std::to_string(c.spatial_order) + " must be >= 0 (0: never)");
+  if (c.spatial_order > 0 && c.free_flight == "skip") fail("spatial-order = " + std::to_string(c.spatial_order) + " needs --free-flight step (allowed with skip: 0)");
   if (!(c.init_speed >= 0 && c.init_speed < 10)) fail("init-speed = " + detail::num(c.init_speed) + " outside [0, 10) m/s");
   if (c.init_speed > 0 && !c.init_from.empty()) fail("init-speed = " + detail::num(c.init_speed) + " with --init-from: the data file gives the velocities (allowed: 0)");
   const slab_counts n = validate_state_point(state_point(c), warnings);
@@ -94,6 +96,7 @@ sim_t make_simulation(const run_config& c, particle_store<true> p, bool for_rest
   rs.threads = c.threads;
   rs.skip_free_flight = c.free_flight == "skip";
   rs.audit_free_flight = c.audit;
+  rs.spatial_order_every = c.spatial_order;
   rs.profile = true; // a few clock reads per step: under 0.5% of a step
   auto pairs = material_pair_table<law>(species, convention_of(c));
   auto walls = material_wall_table<law>(species, material_of(c), convention_of(c));
@@ -192,7 +195,7 @@ int main(int argc, char** argv) {
       std::filesystem::remove(dir.file("summary.json"));
     } else {
       dir.start(outputs, {"summary.json", "summary.partial.json", "checkpoint.bin", "snapshot_end.png", "fault.json"});
-      write_lammps_data(dir.file("initial.data").string(), sim->particles(), vec3(0, 0, 0), vec3(c.L, c.L, c.H));
+      write_lammps_data(dir.file("initial.data").string(), sim->particles(), vec3(0, 0, 0), vec3(c.L, c.L, c.H), "granular initial state", sim->slot_by_id());
       write_png_snapshot(dir.file("snapshot_start.png").string(), sim->particles(), c.L, c.L, 1000, "t = 0 s");
       std::fputs(series_header, dir.output(0));
     }
@@ -229,7 +232,7 @@ int main(int argc, char** argv) {
     ++st.frames;
   };
   const vec3 lo(0, 0, -c.amplitude * 2), hi(c.L, c.L, c.H + 2 * c.amplitude);
-  auto dump = [&](const sim_t& s) { write_dump_frame(dir.output(1), s.step_count(), s.particles(), lo, hi); };
+  auto dump = [&](const sim_t& s) { write_dump_frame(dir.output(1), s.step_count(), s.particles(), lo, hi, s.slot_by_id()); };
   progress_report progress(stderr, ::isatty(STDERR_FILENO), first_step, total_steps, c.t_end);
   const std::int64_t steps = stop_after > 0 ? std::min(stop_after, total_steps - first_step) : total_steps - first_step;
   int rc = 0;

@@ -40,6 +40,7 @@ struct run_config {
   std::string free_flight = "step"; ///< step: integrate every sphere; skip: sleep on free flights
   bool audit = false;               ///< with skip: check every sleeper at every step
   std::int64_t thread_probe_steps = 2000; ///< steps of the probe that decides whether the threads pay (0: trust --threads)
+  std::int64_t spatial_order = 0;   ///< renumber the spheres in cell order every n-th list rebuild (0: never)
   std::string init = "random";
   double init_speed = 0;            ///< rms of each initial velocity component [m/s] (0: at rest)
   std::string init_from;
@@ -54,7 +55,7 @@ inline void to_json(nlohmann::json& j, const run_config& c) {
                      {"amplitude", c.amplitude}, {"omega", c.omega}, {"wall_motion", c.wall_motion}, {"g", c.g},
                      {"dt", c.dt}, {"dt_auto", c.dt_auto}, {"dt_tolerance", c.dt_tolerance}, {"dt_reason", c.dt_reason}, {"t_end", c.t_end}, {"t_sample", c.t_sample}, {"sample_every", c.sample_every},
                      {"dump_every", c.dump_every}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
-                     {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"init", c.init},
+                     {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"spatial_order", c.spatial_order}, {"init", c.init},
                      {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out},
                      {"outputs_from_step", c.outputs_from_step}};
 }
@@ -68,7 +69,7 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   get("dt", c.dt); get("dt_auto", c.dt_auto); get("dt_tolerance", c.dt_tolerance); get("dt_reason", c.dt_reason);
   get("t_end", c.t_end); get("t_sample", c.t_sample); get("sample_every", c.sample_every);
   get("dump_every", c.dump_every); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
-  get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit); get("init", c.init);
+  get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit); get("spatial_order", c.spatial_order); get("init", c.init);
   get("init_speed", c.init_speed); get("init_from", c.init_from); get("out", c.out);
   get("outputs_from_step", c.outputs_from_step);
 }
@@ -105,6 +106,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--convention", c.convention, "physical | lammps-2021 | as-printed");
   opt("--threads", c.threads, "OpenMP threads (results are bit-identical for any count)");
   opt("--free-flight", c.free_flight, "step: integrate every sphere every step; skip: spheres in free flight sleep on their exact parabola until a predicted contact (one thread; docs/free-flight.md)");
+  opt("--spatial-order", c.spatial_order, "renumber the spheres in cell order at set-up and every n-th neighbour-list rebuild, for memory locality (0: never; step path only; outputs keep the ids)");
   app.add_flag("--audit", c.audit, "with --free-flight skip: check at every step that no sleeper touches anything or leaves its skin");
   opt("--thread-probe-steps", c.thread_probe_steps, "with --threads > 1: steps of a probe on 1 and N threads; the run keeps N only if clearly faster (0: no probe)");
   opt("--init", c.init, "random | separated");

@@ -68,7 +68,7 @@ nlohmann::ordered_json summary_json(const run_config& c, const Sim& sim, const w
               {"ns_per_particle_step", wall_s * per}, {"threads", sim.settings().threads}, {"threads_requested", c.threads}, {"frames", st.frames},
               {"temperature", {{"large", T(0)}, {"small", T(1)}, {"units", "m^2/s^2 (velocity variance)"}}},
               {"contacts_per_particle", st.contact_sum / frames}, {"wall_contacts_per_particle", st.wall_contact_sum / frames},
-              {"neighbor_builds", sim.neighbor_builds()}, {"free_flight", free_flight_json(c, sim)},
+              {"neighbor_builds", sim.neighbor_builds()}, {"renumberings", sim.renumberings()}, {"free_flight", free_flight_json(c, sim)},
               {"performance", {{"memory_bytes_per_particle", static_cast<double>(sim.memory_bytes()) / np},
                                {"peak_rss_bytes", static_cast<double>(ru.ru_maxrss) * 1024.0},
                                {"profile_ns_per_particle_step", {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per},

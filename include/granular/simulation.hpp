@@ -29,6 +29,7 @@
 #include <granular/integrate/free_flight_sequencer.hpp>
 #include <granular/neighbor/local_verlet_rows.hpp>
 #include <granular/neighbor/neighbor_list.hpp>
+#include <granular/neighbor/spatial_order.hpp>
 #include <granular/scene.hpp>
 #include <granular/walls/wall_pass.hpp>
 
@@ -56,6 +57,11 @@ struct run_settings {
   /// With skip_free_flight: awake spheres skip their sleeping partners while a clearance holds
   /// (off: check them every step; the results are the same, only slower).
   bool free_flight_clearances = true;
+  /// Renumber the spheres in cell order (neighbor/spatial_order.hpp) when the list is built at
+  /// set-up and then at every n-th rebuild (0: never; step path only). Slot i then holds the
+  /// sphere id(i): particles() is in slot order, outputs use the ids. Changes the order of
+  /// the force sums, so results differ from an unordered run in the last bits.
+  std::int64_t spatial_order_every = 0;
 };
 
 template <class Scene>
@@ -86,6 +92,7 @@ public:
                    std::move(walls), std::move(boundary), std::move(search), settings) {
     if (const numeric_fault f = finite_check()) f.raise();
     wrap_positions();
+    if (s_.spatial_order_every > 0) renumber();
     list_.rebuild(team<false>{}, p_, boundary_);
     compute_forces();
   }
@@ -102,6 +109,10 @@ public:
     if (s_.skip_free_flight && !can_skip_free_flight)
       throw invalid_parameter("skip_free_flight needs a law with friction that acts only in contact and a search with a "
                               "skin (verlet_list)");
+    if (s_.spatial_order_every < 0)
+      throw invalid_parameter("spatial_order_every = " + std::to_string(s_.spatial_order_every) + " must be >= 0");
+    if (s_.spatial_order_every > 0 && s_.skip_free_flight)
+      throw invalid_parameter("spatial_order_every needs the step path (skip_free_flight keeps the spheres' order)");
   }
 
   /// Advance one step of velocity Verlet.
@@ -127,8 +138,16 @@ public:
     fault_ = {};
     timer_.start();
     in_team(threads, [&](auto tm) { run_team(tm, steps); });
-    if (fault_) fault_.raise();
+    if (fault_) fault_by_id().raise();
   }
+
+  /// The id of the sphere in slot i: its index when the scene was built (the slots change
+  /// only with run_settings::spatial_order_every).
+  std::size_t id(std::size_t i) const { return ids_.empty() ? i : static_cast<std::size_t>(ids_[i]); }
+  /// The slots in the order of their ids: slot_by_id()[k] holds sphere k (empty: slot = id).
+  const std::vector<index_t>& slot_by_id() const { return slot_by_id_; }
+  /// Spheres renumbered so far (set-up included).
+  std::size_t renumberings() const { return renumberings_; }
 
   /// Threads for the next run() calls (results do not depend on the count).
   void set_threads(int threads) { s_.threads = std::max(1, threads); }
@@ -177,7 +196,13 @@ public:
     particle_fields(p_, [&](const auto& field) { a.put(field); });
     list_.save(a);
     wall_pass_.save(a);
-    a.put(std::uint8_t{s_.skip_free_flight});
+    // One byte of flags: 1 = the free-flight state follows, 2 = the ids follow (a file
+    // written before renumbering existed has 0 or 1 here and loads as unrenumbered).
+    a.put(static_cast<std::uint8_t>((s_.skip_free_flight ? 1 : 0) | (ids_.empty() ? 0 : 2)));
+    if (!ids_.empty()) {
+      a.put(ids_);
+      a.put(std::uint64_t{renumberings_});
+    }
     if (s_.skip_free_flight) {
       ff_.save(a);
       rows_.save(a);
@@ -196,8 +221,20 @@ public:
     particle_fields(p_, [&](auto& field) { a.get(field); });
     list_.load(a);
     wall_pass_.load(a);
-    std::uint8_t skipping = 0;
-    a.get(skipping);
+    std::uint8_t flags = 0;
+    a.get(flags);
+    const std::uint8_t skipping = flags & 1;
+    ids_.clear();
+    slot_by_id_.clear();
+    renumberings_ = 0;
+    if (flags & 2) {
+      a.get(ids_);
+      std::uint64_t r = 0;
+      a.get(r);
+      renumberings_ = r;
+      if (ids_.size() != p_.size()) throw invalid_parameter("checkpoint holds " + std::to_string(ids_.size()) + " ids for " + std::to_string(p_.size()) + " particles");
+      slot_by_id_ = inverse_order(ids_);
+    }
     if (skipping != std::uint8_t{s_.skip_free_flight})
       throw invalid_parameter(std::string("checkpoint was written ") + (skipping ? "with" : "without") +
                               " free-flight skipping, the simulation runs " + (s_.skip_free_flight ? "with" : "without"));
@@ -313,6 +350,8 @@ private:
     if (rebuild_now_) {
       fault_ = finite_check();
       if (!fault_) wrap_positions();
+      if (!fault_ && s_.spatial_order_every > 0 && list_.builds() % static_cast<std::size_t>(s_.spatial_order_every) == 0)
+        renumber();
     } else if (n_ % s_.check_interval == 0) {
       fault_ = finite_check();
     }
@@ -354,6 +393,30 @@ private:
     return true;
   }
 
+  /// Renumber the spheres in cell order: every per-sphere array, the ids, the wall histories
+  /// and the list (whose rebuild follows at once). The cell is the largest diameter.
+  void renumber() {
+    const real cell = 2 * *std::max_element(p_.radius.begin(), p_.radius.end());
+    const std::vector<index_t> order = cell_order(p_.position, cell);
+    const std::vector<index_t> new_of_old = inverse_order(order);
+    particle_fields(p_, [&](auto& field) { apply_order(field, order); });
+    wall_pass_.renumber(order);
+    list_.renumber(new_of_old);
+    if (ids_.empty()) ids_ = order;
+    else apply_order(ids_, order);
+    slot_by_id_ = inverse_order(ids_);
+    ++renumberings_;
+  }
+
+  /// A fault names spheres by their ids (the slot is an internal matter).
+  numeric_fault fault_by_id() const {
+    numeric_fault f = fault_;
+    if (ids_.empty()) return f;
+    if (f.particle >= 0) f.particle = static_cast<std::int64_t>(id(static_cast<std::size_t>(f.particle)));
+    if (f.other >= 0 && f.kind == fault::overlap) f.other = static_cast<std::int64_t>(id(static_cast<std::size_t>(f.other)));
+    return f;
+  }
+
   /// Forces of the current state from scratch (set-up), with the step's own passes.
   void compute_forces() {
     reserve_threads(1);
@@ -364,7 +427,7 @@ private:
     force_passes(team<false>{});
     verdict(team<false>{});
     profile_ = {};
-    if (fault_) fault_.raise();
+    if (fault_) fault_by_id().raise();
   }
 
   /// Every per-particle field a checkpoint holds, in its order.
@@ -433,6 +496,9 @@ private:
   std::vector<std::int64_t> touched_at_, turn_;
   std::vector<free_flight_clearance> clearance_;
   std::vector<index_t> refresh_due_;
+  // Spatial order only: the id of each slot and its inverse (empty: slot = id).
+  std::vector<index_t> ids_, slot_by_id_;
+  std::size_t renumberings_ = 0;
   std::vector<std::pair<index_t, std::int64_t>> ff_pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
 };

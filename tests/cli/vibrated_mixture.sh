@@ -226,4 +226,34 @@ check "[ $rc -eq 2 ] && grep -q 'fewer than the' '$T/trunc.err' && [ \$(stat -c 
   "an output shorter than its checkpoint records was not refused (rc $rc): $(cat "$T/trunc.err")"
 refuse fresh_without_resume "fresh-outputs continues a run: it needs --resume" --fresh-outputs
 
+# 16. --spatial-order K renumbers the spheres in cell order: the outputs still list the spheres
+#     by id (the initial data file is the unrenumbered run's, the dump rows are ids 1..N in order,
+#     each sphere within 1e-9 m of the same sphere in the unrenumbered run at steps 1000 and
+#     2000, before rounding differences grow), a paused and resumed renumbered run is bit-identical, and bad values are refused.
+EARLY=(--t-end 0.003 --t-sample 0.0003 --sample-every 1000 --checkpoint-every 3000)
+"$V" --out "$T/so0" "${EARLY[@]}" 2>/dev/null
+"$V" --out "$T/so" "${EARLY[@]}" --spatial-order 1 2>"$T/so.err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/so0/initial.data' '$T/so/initial.data'" "renumbered run: rc $rc or initial.data differs: $(tail -1 "$T/so.err")"
+check "$PY - '$T/so0' '$T/so' <<'PYEOF'
+import json, sys
+def frames(path):
+    out = []
+    for f in open(path).read().split('ITEM: TIMESTEP')[1:]:
+        rows = f.split('ITEM: ATOMS id type radius x y z vx vy vz')[1].split(chr(10))[1:-1]
+        out.append([list(map(float, r.split())) for r in rows])
+    return out
+fa, fs = frames(sys.argv[1] + '/dump.lammpstrj'), frames(sys.argv[2] + '/dump.lammpstrj')
+assert len(fa) == len(fs) and len(fa) > 0
+for a, s in zip(fa[:2], fs[:2]):
+    assert [r[0] for r in s] == list(range(1, len(s) + 1))
+    assert [r[1:3] for r in s] == [r[1:3] for r in a]
+    assert max(abs(p - q) for ra, rs in zip(a, s) for p, q in zip(ra[3:6], rs[3:6])) < 1e-9
+assert json.load(open(sys.argv[2] + '/summary.json'))['renumberings'] > 1
+PYEOF" "renumbered dump does not list the same spheres by id"
+"$V" --out "$T/sop" "${EARLY[@]}" --spatial-order 1 --stop-after-steps 4444 2>/dev/null
+"$V" --resume "$T/sop" 2>/dev/null
+check "cmp -s '$T/so/dump.lammpstrj' '$T/sop/dump.lammpstrj' && cmp -s '$T/so/series.csv' '$T/sop/series.csv'" "resumed renumbered run differs"
+refuse neg_order 'spatial-order = -1 must be >= 0' --spatial-order -1
+refuse order_skip 'spatial-order = 2 needs --free-flight step' --spatial-order 2 --free-flight skip
+
 finish

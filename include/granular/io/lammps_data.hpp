@@ -33,10 +33,11 @@ struct lammps_data {
   std::vector<atom> atoms; ///< sorted by id
 };
 
-/// Write species s as LAMMPS type s + 1.
+/// Write species s as LAMMPS type s + 1, atoms in id order: atom k + 1 is the sphere in slot
+/// slot_by_id[k] (simulation::slot_by_id after a renumbering; empty: slot k).
 template <bool Rot>
 void write_lammps_data(const std::string& path, const particle_store<Rot>& p, const vec3& lo, const vec3& hi,
-                       const std::string& title = "granular initial state") {
+                       const std::string& title = "granular initial state", const std::vector<index_t>& slot_by_id = {}) {
   std::ofstream f(path);
   if (!f) throw data_file_error("cannot write LAMMPS data file '" + path + "'");
   int types = 0;
@@ -45,18 +46,21 @@ void write_lammps_data(const std::string& path, const particle_store<Rot>& p, co
   f << std::setprecision(17);
   f << lo.x() << ' ' << hi.x() << " xlo xhi\n" << lo.y() << ' ' << hi.y() << " ylo yhi\n"
     << lo.z() << ' ' << hi.z() << " zlo zhi\n\nAtoms # sphere\n\n";
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto slot = [&](std::size_t k) { return slot_by_id.empty() ? k : static_cast<std::size_t>(slot_by_id[k]); };
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::size_t i = slot(k);
     const real d = 2 * p.radius[i];
     // Density to 12 digits: it was entered as a round number, and writing back the mass's
     // rounding error (999.99999999999977) would make a restart differ by an ulp.
     const real rho = p.mass[i] / (pi * d * d * d / 6.0);
-    f << i + 1 << ' ' << int(p.species[i]) + 1 << ' ' << d << ' ' << std::setprecision(12) << rho
+    f << k + 1 << ' ' << int(p.species[i]) + 1 << ' ' << d << ' ' << std::setprecision(12) << rho
       << std::setprecision(17) << ' ' << p.position[i].x() << ' '
       << p.position[i].y() << ' ' << p.position[i].z() << " 0 0 0\n";
   }
   f << "\nVelocities\n\n";
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    f << i + 1 << ' ' << p.velocity[i].x() << ' ' << p.velocity[i].y() << ' ' << p.velocity[i].z();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::size_t i = slot(k);
+    f << k + 1 << ' ' << p.velocity[i].x() << ' ' << p.velocity[i].y() << ' ' << p.velocity[i].z();
     if constexpr (Rot)
       f << ' ' << p.rotation.omega[i].x() << ' ' << p.rotation.omega[i].y() << ' ' << p.rotation.omega[i].z();
     else

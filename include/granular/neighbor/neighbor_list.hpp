@@ -88,6 +88,44 @@ public:
     touch_[k] = 0;
   }
 
+  /// The spheres were renumbered (slot i is now new_of_old[i]): the list and its histories
+  /// move to the new numbers, each row sorted again; a pair whose order turns over gets the
+  /// reversed history (contact/history.hpp). The next rebuild then carries them as usual.
+  void renumber(const std::vector<index_t>& new_of_old) {
+    struct entry {
+      index_t i, j;
+      History h;
+      std::uint8_t touching;
+    };
+    std::vector<entry> e;
+    e.reserve(list_.pairs());
+    for (std::size_t i = 0; i < list_.particles(); ++i)
+      for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const index_t a = new_of_old[i], b = new_of_old[list_.partner[k]];
+        History h{};
+        std::uint8_t t = 0;
+        if constexpr (has_history) {
+          h = a < b ? hist_[k] : reversed_history(hist_[k]);
+          t = touch_[k];
+        }
+        e.push_back({std::min(a, b), std::max(a, b), h, t});
+      }
+    std::sort(e.begin(), e.end(), [](const entry& x, const entry& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+    const std::size_t n = list_.particles();
+    list_.clear(n);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (k < e.size() && static_cast<std::size_t>(e[k].i) == i) list_.partner.push_back(e[k++].j);
+      list_.offset.push_back(static_cast<index_t>(list_.partner.size()));
+    }
+    if constexpr (has_history) {
+      for (std::size_t m = 0; m < e.size(); ++m) {
+        hist_[m] = e[m].h;
+        touch_[m] = e[m].touching;
+      }
+    }
+  }
+
   template <class Archive>
   void save(Archive& a) const {
     a.put(list_.offset); a.put(list_.partner);

@@ -13,6 +13,7 @@
 #include <granular/contact/interaction.hpp>
 #include <granular/core/sentinel.hpp>
 #include <granular/core/types.hpp>
+#include <granular/neighbor/spatial_order.hpp>
 
 namespace granular {
 
@@ -81,6 +82,15 @@ public:
     wall_tally t;
     for (const index_t i : spheres) visit(t, p, i, p.position[i][2], p.radius[i], prm, ws, s, step);
     return t;
+  }
+
+  /// The spheres were renumbered: slot k now holds the sphere of old slot order[k]
+  /// (neighbor/spatial_order.hpp). A wall history belongs to its sphere alone.
+  void renumber(const std::vector<index_t>& order) {
+    if constexpr (Law::has_friction) {
+      for (auto& h : hist_) apply_order(h, order);
+      apply_order(touch_, order);
+    }
   }
 
   template <class Archive>

@@ -1,0 +1,64 @@
+#pragma once
+// Spatial order of the spheres: a renumbering that puts spheres close in space close in memory.
+// Placement is random, so without it the partners of a sphere lie anywhere in the arrays, every
+// pair check misses the cache, and on a team most partners belong to another thread (whose core
+// has just written their positions). Sorted by cells with x the slowest index, the contiguous
+// blocks that work_sharing.hpp hands to the threads are slabs across x, and a thread's partners
+// are its own except along two planes.
+//
+// A renumbering is an array `order`: the sphere in new slot k was in old slot order[k]. The
+// simulation keeps an id per slot for its outputs (simulation::id), so that dumps and faults
+// still name spheres by the number they had when the scene was built.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <granular/core/types.hpp>
+
+namespace granular {
+
+/// The permutation that sorts positions by cell of width `cell` (x slowest, then y, then z),
+/// ties kept in their present order, so the result is deterministic.
+inline std::vector<index_t> cell_order(const std::vector<vec3>& x, real cell) {
+  const std::size_t n = x.size();
+  std::vector<index_t> order(n);
+  if (n == 0) return order;
+  vec3 lo = x[0], hi = x[0];
+  for (const vec3& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  std::uint64_t cells[3];
+  for (int a = 0; a < 3; ++a) cells[a] = static_cast<std::uint64_t>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+  std::vector<std::pair<std::uint64_t, index_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::min(static_cast<std::uint64_t>(std::floor((x[i][a] - lo[a]) / cell)), cells[a] - 1);
+    key[i] = {(c[0] * cells[1] + c[1]) * cells[2] + c[2], static_cast<index_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  for (std::size_t k = 0; k < n; ++k) order[k] = key[k].second;
+  return order;
+}
+
+/// The inverse of a renumbering: new_of_old[order[k]] = k.
+inline std::vector<index_t> inverse_order(const std::vector<index_t>& order) {
+  std::vector<index_t> inv(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) inv[order[k]] = static_cast<index_t>(k);
+  return inv;
+}
+
+/// v[k] <- v[order[k]] for every k.
+template <class T, class A>
+void apply_order(std::vector<T, A>& v, const std::vector<index_t>& order) {
+  std::vector<T, A> out;
+  out.reserve(v.size());
+  for (const index_t o : order) out.push_back(v[o]);
+  v.swap(out);
+}
+
+} // namespace granular
