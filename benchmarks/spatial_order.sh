@@ -3,9 +3,11 @@
 # particle-step for 1 and 2 threads, unordered against ordered, median of REPEATS runs of STEPS
 # steps from a shaken state, the cases interleaved within each repeat (so that a noisy moment
 # hits all of them), with the ratios measured in the same run.
-#   benchmarks/spatial_order.sh [BUILD_DIR] [STEPS] [REPEATS] [K...]
+#   [SCENE="options"] benchmarks/spatial_order.sh [BUILD_DIR] [STEPS] [REPEATS] [K...]
 # Scene: L = 50 mm, (phi_l, phi_s) = (0.2, 1.0) (71 + 3183 spheres), dt = 3e-7 s, lammps-2021,
 # shaken for 0.02 s before timing; each K has its own warm state (the order is fixed at set-up).
+# SCENE adds vibrated_mixture options, e.g. SCENE="--d-small 0.00075 --phi-small 2.0" for the
+# ratio-4 scene (71 + 11318 spheres).
 set -euo pipefail
 B=${1:-build}; STEPS=${2:-30000}; REPEATS=${3:-3}; shift $(( $# < 3 ? $# : 3 ))
 KS=("$@"); [[ ${#KS[@]} -gt 0 ]] || KS=(1 10)
@@ -13,10 +15,11 @@ V="$B/examples/vibrated_mixture/vibrated_mixture"
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 PY=/usr/bin/python3
 for k in 0 "${KS[@]}"; do
-  "$V" --out "$W/warm$k" --L 0.05 --t-end 1 --t-sample 0.999 --sample-every 1000000 --checkpoint-every 100000000 \
+  # shellcheck disable=SC2086
+  "$V" --out "$W/warm$k" --L 0.05 ${SCENE:-} --t-end 1 --t-sample 0.999 --sample-every 1000000 --checkpoint-every 100000000 \
        --spatial-order "$k" --stop-after-steps 66667 >/dev/null 2>&1
 done
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $(date -u +%F); $STEPS steps per run"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $(date -u +%F); $STEPS steps per run; scene: --L 0.05 ${SCENE:-}"
 for r in $(seq "$REPEATS"); do
   for k in 0 "${KS[@]}"; do
     for t in 1 2; do

@@ -75,7 +75,7 @@ slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bo
   if (c.wall_motion != "sin" && c.wall_motion != "lammps-wiggle") fail("wall-motion '" + c.wall_motion + "' is not sin|lammps-wiggle");
   if (c.init != "random" && c.init != "separated") fail("init '" + c.init + "' is not random|separated");
   if (c.free_flight != "step" && c.free_flight != "skip") fail("free-flight '" + c.free_flight + "' is not step|skip");
-  if (c.spatial_order < 0) fail("spatial-order = " + std::to_string(c.spatial_order) + " must be >= 0 (0: never)");
+  if (c.spatial_order < 0) fail("spatial-order = " + std::to_string(c.spatial_order) + " must be >= 0 (0: never) or -1 (the default: 10 on the step path, 0 with --free-flight skip)");
   if (c.spatial_order > 0 && c.free_flight == "skip") fail("spatial-order = " + std::to_string(c.spatial_order) + " needs --free-flight step (allowed with skip: 0)");
   if (!(c.init_speed >= 0 && c.init_speed < 10)) fail("init-speed = " + detail::num(c.init_speed) + " outside [0, 10) m/s");
   if (c.init_speed > 0 && !c.init_from.empty()) fail("init-speed = " + detail::num(c.init_speed) + " with --init-from: the data file gives the velocities (allowed: 0)");
@@ -156,8 +156,12 @@ int main(int argc, char** argv) {
   window_averages st;
   run_directory dir(resuming ? resume_dir : c.out);
   try {
-    if (resuming) c = resumed_config(app, resume_dir, c);
-    else parse_dt(c, dt_text);
+    if (resuming) {
+      c = resumed_config(app, resume_dir, c);
+    } else {
+      parse_dt(c, dt_text);
+      resolve_spatial_order(c);
+    }
     if (c.dt_auto && !resuming) {
       const auto choice = choose_time_step(material_of(c), convention_of(c), c.d_small * (1 - c.size_spread),
                                            std::max(impact_speed(c), 0.5), c.dt_tolerance);

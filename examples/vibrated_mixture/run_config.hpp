@@ -40,7 +40,7 @@ struct run_config {
   std::string free_flight = "step"; ///< step: integrate every sphere; skip: sleep on free flights
   bool audit = false;               ///< with skip: check every sleeper at every step
   std::int64_t thread_probe_steps = 2000; ///< steps of the probe that decides whether the threads pay (0: trust --threads)
-  std::int64_t spatial_order = 0;   ///< renumber the spheres in cell order every n-th list rebuild (0: never)
+  std::int64_t spatial_order = -1;  ///< renumber the spheres in cell order every n-th list rebuild (0: never; -1: auto, resolved by resolve_spatial_order)
   std::string init = "random";
   double init_speed = 0;            ///< rms of each initial velocity component [m/s] (0: at rest)
   std::string init_from;
@@ -69,7 +69,9 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   get("dt", c.dt); get("dt_auto", c.dt_auto); get("dt_tolerance", c.dt_tolerance); get("dt_reason", c.dt_reason);
   get("t_end", c.t_end); get("t_sample", c.t_sample); get("sample_every", c.sample_every);
   get("dump_every", c.dump_every); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
-  get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit); get("spatial_order", c.spatial_order); get("init", c.init);
+  get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit);
+  c.spatial_order = 0; // a run recorded before renumbering existed was never renumbered
+  get("spatial_order", c.spatial_order); get("init", c.init);
   get("init_speed", c.init_speed); get("init_from", c.init_from); get("out", c.out);
   get("outputs_from_step", c.outputs_from_step);
 }
@@ -106,13 +108,19 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--convention", c.convention, "physical | lammps-2021 | as-printed");
   opt("--threads", c.threads, "OpenMP threads (results are bit-identical for any count)");
   opt("--free-flight", c.free_flight, "step: integrate every sphere every step; skip: spheres in free flight sleep on their exact parabola until a predicted contact (one thread; docs/free-flight.md)");
-  opt("--spatial-order", c.spatial_order, "renumber the spheres in cell order at set-up and every n-th neighbour-list rebuild, for memory locality (0: never; step path only; outputs keep the ids)");
+  opt("--spatial-order", c.spatial_order, "renumber the spheres in cell order at set-up and every n-th neighbour-list rebuild, for memory locality and threads (0: never; -1: 10 on the step path, 0 with --free-flight skip; outputs keep the ids)");
   app.add_flag("--audit", c.audit, "with --free-flight skip: check at every step that no sleeper touches anything or leaves its skin");
   opt("--thread-probe-steps", c.thread_probe_steps, "with --threads > 1: steps of a probe on 1 and N threads; the run keeps N only if clearly faster (0: no probe)");
   opt("--init", c.init, "random | separated");
   opt("--init-speed", c.init_speed, "rms of each initial velocity component [m/s], normal draws from the seed, no net drift (0: at rest)");
   app.add_option("--init-from", c.init_from, "start from a LAMMPS data file (atom_style sphere)");
   opt("--out", c.out, "output directory");
+}
+
+/// --spatial-order -1 (the default): every 10th rebuild on the step path (docs/performance.md,
+/// "Spatial order"), never on the skip path, which keeps the spheres' order.
+inline void resolve_spatial_order(run_config& c) {
+  if (c.spatial_order == -1) c.spatial_order = c.free_flight == "step" ? 10 : 0;
 }
 
 /// --dt as a number, or 'auto'.

@@ -231,7 +231,7 @@ refuse fresh_without_resume "fresh-outputs continues a run: it needs --resume" -
 #     each sphere within 1e-9 m of the same sphere in the unrenumbered run at steps 1000 and
 #     2000, before rounding differences grow), a paused and resumed renumbered run is bit-identical, and bad values are refused.
 EARLY=(--t-end 0.003 --t-sample 0.0003 --sample-every 1000 --checkpoint-every 3000)
-"$V" --out "$T/so0" "${EARLY[@]}" 2>/dev/null
+"$V" --out "$T/so0" "${EARLY[@]}" --spatial-order 0 2>/dev/null
 "$V" --out "$T/so" "${EARLY[@]}" --spatial-order 1 2>"$T/so.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/so0/initial.data' '$T/so/initial.data'" "renumbered run: rc $rc or initial.data differs: $(tail -1 "$T/so.err")"
 check "$PY - '$T/so0' '$T/so' <<'PYEOF'
@@ -253,7 +253,14 @@ PYEOF" "renumbered dump does not list the same spheres by id"
 "$V" --out "$T/sop" "${EARLY[@]}" --spatial-order 1 --stop-after-steps 4444 2>/dev/null
 "$V" --resume "$T/sop" 2>/dev/null
 check "cmp -s '$T/so/dump.lammpstrj' '$T/sop/dump.lammpstrj' && cmp -s '$T/so/series.csv' '$T/sop/series.csv'" "resumed renumbered run differs"
-refuse neg_order 'spatial-order = -1 must be >= 0' --spatial-order -1
+refuse neg_order 'spatial-order = -2 must be >= 0' --spatial-order -2
+check "$PY -c \"import json; assert json.load(open('$T/a/config.json'))['spatial_order'] == 10 and json.load(open('$T/a/summary.json'))['renumberings'] > 1 and json.load(open('$T/ff/config.json'))['spatial_order'] == 0\"" \
+  "the default spatial order is not 10 on the step path and 0 with skip"
+# a run recorded before --spatial-order existed (no key in config.json) resumes unrenumbered
+"$V" --out "$T/old" "${EARLY[@]}" --spatial-order 0 --stop-after-steps 4444 2>/dev/null
+$PY -c "import json; p='$T/old/config.json'; c=json.load(open(p)); del c['spatial_order']; json.dump(c, open(p, 'w'))"
+"$V" --resume "$T/old" 2>"$T/old.err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/so0/dump.lammpstrj' '$T/old/dump.lammpstrj'" "a config.json without spatial_order did not resume as unrenumbered (rc $rc): $(tail -1 "$T/old.err")"
 refuse order_skip 'spatial-order = 2 needs --free-flight step' --spatial-order 2 --free-flight skip
 
 finish
