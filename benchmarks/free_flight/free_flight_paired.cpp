@@ -9,7 +9,8 @@
 //   free_flight_paired [replicas=24] [span=125000] [spacing=50000] [warm=1250000] [phi_l=0.2]
 //                      [phi_s=0.8] [L=0.05] [physical 1|0 = 1] [seed=1]
 // (steps of dt = 4e-7 s; the defaults are 0.05 s spans 0.02 s apart after 0.5 s of shaking:
-// about 30 minutes on one core at L = 50 mm)
+// about 30 minutes on one core at L = 50 mm). spacing = -1: each pair starts where the step
+// run of the previous pair ended (consecutive spans, no extra chain steps: for long spans).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -64,8 +65,8 @@ int main(int argc, char** argv) {
   const real L = argc > 7 ? std::atof(argv[7]) : 0.05;
   const convention cv = argc > 8 && std::atoi(argv[8]) == 0 ? convention::lammps_2021 : convention::physical;
   const unsigned seed = argc > 9 ? static_cast<unsigned>(std::atoi(argv[9])) : 1;
-  if (replicas < 2 || span < sample_every || spacing < 0 || warm_steps < 0) {
-    std::fprintf(stderr, "free_flight_paired: need replicas >= 2, span >= %ld, spacing >= 0, warm >= 0\n", sample_every);
+  if (replicas < 2 || span < sample_every || spacing < -1 || warm_steps < 0) {
+    std::fprintf(stderr, "free_flight_paired: need replicas >= 2, span >= %ld, spacing >= 0 (or -1: consecutive), warm >= 0\n", sample_every);
     return 2;
   }
   auto chain = paper_slab::make(paper_slab::mixture(L, phil, phis, seed), L, run_settings{}, cv);
@@ -106,7 +107,8 @@ int main(int argc, char** argv) {
     std::printf("replica %d (t = %.3f s): T_h small step %.6g skip %.6g (%+.3f%%), T_h large %+.2f%%, pair contacts %+.2f%%\n", r,
                 chain.time(), ma[0], mb[0], 100 * (mb[0] / ma[0] - 1), 100 * (mb[2] / ma[2] - 1), 100 * (mb[4] / ma[4] - 1));
     std::fflush(stdout);
-    chain.run(spacing);
+    if (spacing < 0) chain = step; // the next pair starts where this step run ended
+    else chain.run(spacing);
   }
   std::printf("\npaired differences skip - step over %d replicas (mean +- standard error):\n", replicas);
   for (int q = 0; q < nq; ++q)
