@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
     if (finished) write_png_snapshot(dir.file("snapshot_end.png").string(), sim->particles(), c.L, c.L, 1000, "t = " + detail::num(sim->time()) + " s");
     st.wall_seconds = wall_before + elapsed();
     dir.write_atomic(finished ? "summary.json" : "summary.partial.json",
-                     summary_json(c, *sim, st, n, elapsed(), sim->step_count() - first_step, finished).dump(2) + "\n");
+                     summary_json(c, *sim, st, n, elapsed(), sim->step_count() - first_step, finished, dir.path()).dump(2) + "\n");
   } catch (const std::exception& e) {
     std::cerr << "vibrated_mixture: " << e.what() << '\n';
     return 1;

@@ -3,6 +3,7 @@
 // simulation, so a resumed run reports what an uninterrupted one would) and summary.json.
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,12 @@ nlohmann::ordered_json free_flight_json(const run_config& c, const Sim& sim) {
   return j;
 }
 
+/// summary.json. `dir` is the run directory: the files block names only the files it holds
+/// (a run continued elsewhere with --fresh-outputs has no initial.data or start snapshot).
 template <class Sim>
 nlohmann::ordered_json summary_json(const run_config& c, const Sim& sim, const window_averages& st, const granular::slab_counts& n, double wall_s,
-                  std::int64_t steps_run, bool finished) {
+                  std::int64_t steps_run, bool finished, const std::filesystem::path& dir) {
+  const auto present = [&](const char* name) { return std::filesystem::exists(dir / name) ? nlohmann::ordered_json(name) : nlohmann::ordered_json(nullptr); };
   const double np = static_cast<double>(sim.particles().size()), frames = static_cast<double>(std::max<std::uint64_t>(st.frames, 1));
   const double per = steps_run > 0 ? 1e9 / (np * static_cast<double>(steps_run)) : 0.0;
   auto T = [&](std::size_t s) { const auto t = st.temperature.mean(s); using json = nlohmann::ordered_json;
@@ -73,8 +77,8 @@ nlohmann::ordered_json summary_json(const run_config& c, const Sim& sim, const w
                                {"peak_rss_bytes", static_cast<double>(ru.ru_maxrss) * 1024.0},
                                {"profile_ns_per_particle_step", {{"integrate", pr.integrate * per}, {"neighbor", pr.neighbor * per},
                                  {"pairs", pr.pairs * per}, {"walls", pr.walls * per}, {"total_in_run", pr.total() * per}}}}},
-              {"files", {{"series", outputs[0]}, {"dump", outputs[1]}, {"initial_data", "initial.data"}, {"snapshot_start", "snapshot_start.png"},
-                         {"snapshot_end", "snapshot_end.png"}, {"checkpoint", run_directory::checkpoint_name},
+              {"files", {{"series", outputs[0]}, {"dump", outputs[1]}, {"initial_data", present("initial.data")}, {"snapshot_start", present("snapshot_start.png")},
+                         {"snapshot_end", present("snapshot_end.png")}, {"checkpoint", run_directory::checkpoint_name},
                          {"outputs_from", {{"step", c.outputs_from_step}, {"time", sim.settings().t0 + static_cast<double>(c.outputs_from_step) * c.dt}}}}}};
 }
 

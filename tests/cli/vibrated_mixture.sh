@@ -201,6 +201,8 @@ ra, rm = open(a + '/series.csv').read().splitlines(), open(m + '/series.csv').re
 assert len(rm) > 1 and rm[0] == ra[0] and rm[1:] == [r for r in ra[1:] if float(r.split(',')[0]) > 9000 * 3e-7 + 1e-12], (len(ra), len(rm))
 sa, sm = json.load(open(a + '/summary.json')), json.load(open(m + '/summary.json'))
 assert sm['files']['outputs_from']['step'] == 9000 and sm['parameters']['outputs_from_step'] == 9000
+assert sm['files']['initial_data'] is None and sm['files']['snapshot_start'] is None and sm['files']['snapshot_end'] == 'snapshot_end.png', sm['files']
+assert sa['files']['initial_data'] == 'initial.data' and sa['files']['snapshot_start'] == 'snapshot_start.png', sa['files']
 for s in (sa, sm):
     for k in ('wall_seconds', 'ns_per_particle_step', 'performance', 'files'):
         s.pop(k)
