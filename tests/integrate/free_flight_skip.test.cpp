@@ -18,36 +18,24 @@
 #include <granular/simulation.hpp>
 #include <granular/walls/flat_walls.hpp>
 
+#include "shaken_mixture.hpp"
+
 using namespace granular;
 
 namespace {
 
-using sim_t = simulation<scene<hertz_mindlin, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>>;
-constexpr real L = 0.012, H = 3.5e-3;
+using shaken_mixture::sim_t;
+using shaken_mixture::L;
+using shaken_mixture::H;
 
-particle_store<true> mixture() {
-  particle_store<true> p;
-  pack_slab(p, {{3, 3e-3, 0.0}, {130, 1e-3, 0.0}}, L, H, 1000.0, initial_layout::random, 5);
-  for (std::size_t i = 0; i < p.size(); ++i) // a gas: random-ish velocities of 0.1-0.3 m/s
-    p.velocity[i] = vec3(0.2 * std::sin(1.7 * i), 0.2 * std::cos(2.3 * i), 0.15 * std::sin(0.9 * i + 1));
-  return p;
-}
+particle_store<true> mixture() { return shaken_mixture::gas(3, 130, 5); }
 
 sim_t make(const particle_store<true>& p, bool skip, bool audit = false, bool restore = false, bool clearances = true) {
-  const std::vector<material> mats{material{}, material{}};
-  periodic_xy box;
-  box.length = vec3(L, L, 0);
   run_settings rs;
-  rs.dt = 4e-7;
   rs.skip_free_flight = skip;
   rs.audit_free_flight = audit;
   rs.free_flight_clearances = clearances;
-  rs.wall_lever_full_radius = true;
-  auto pairs = material_pair_table<hertz_mindlin>(mats, convention::lammps_2021);
-  auto walls = material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021);
-  auto slab = make_slab(H, sinusoidal_motion::paper(0.31e-3, 890));
-  if (restore) return sim_t(restore_from_checkpoint, p, pairs, walls, slab, box, verlet_list(2e-4), rs);
-  return sim_t(p, pairs, walls, slab, box, verlet_list(2e-4), rs);
+  return shaken_mixture::make(p, rs, restore);
 }
 
 } // namespace
@@ -86,11 +74,9 @@ TEST_CASE("the skip path follows the step path: contacts and positions", "[free_
 TEST_CASE("a checkpoint of the skip path resumes bit-identically", "[free_flight][skip]") {
   auto a = make(mixture(), true);
   a.run(20000);
-  binary_writer w;
-  a.save(w);
-  auto b = make(mixture(), true, false, true);
-  binary_reader r(w.bytes());
-  b.load(r);
+  run_settings rs;
+  rs.skip_free_flight = true;
+  auto b = shaken_mixture::restored(a, mixture(), rs);
   a.run(20000);
   b.run(20000);
   for (std::size_t i = 0; i < a.particles().size(); ++i) {

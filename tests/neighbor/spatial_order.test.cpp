@@ -28,36 +28,28 @@
 #include <granular/simulation.hpp>
 #include <granular/walls/flat_walls.hpp>
 
+#include "../integrate/shaken_mixture.hpp"
+
 using namespace granular;
 
 namespace {
 
-using sim_t = simulation<scene<hertz_mindlin, slab_walls<sinusoidal_motion>, periodic_xy, verlet_list>>;
-constexpr real L = 0.012, H = 3.5e-3;
+using shaken_mixture::sim_t;
+using shaken_mixture::L;
+using shaken_mixture::H;
 
 /// The paper's (0.55, 0.8) in a 12 mm box: 11 large and 147 small spheres, shaken.
-particle_store<true> mixture() {
-  particle_store<true> p;
-  pack_slab(p, {{11, 3e-3, 0.0}, {147, 1e-3, 0.0}}, L, H, 1000.0, initial_layout::random, 7);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    p.velocity[i] = vec3(0.2 * std::sin(1.7 * i), 0.2 * std::cos(2.3 * i), 0.15 * std::sin(0.9 * i + 1));
-  return p;
-}
+particle_store<true> mixture() { return shaken_mixture::gas(11, 147, 7); }
 
-sim_t make(const particle_store<true>& p, std::int64_t order_every, int threads = 1, bool restore = false) {
-  const std::vector<material> mats{material{}, material{}};
-  periodic_xy box;
-  box.length = vec3(L, L, 0);
+run_settings ordered_every(std::int64_t order_every, int threads = 1) {
   run_settings rs;
-  rs.dt = 4e-7;
   rs.threads = threads;
   rs.spatial_order_every = order_every;
-  rs.wall_lever_full_radius = true;
-  auto pairs = material_pair_table<hertz_mindlin>(mats, convention::lammps_2021);
-  auto walls = material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021);
-  auto slab = make_slab(H, sinusoidal_motion::paper(0.31e-3, 890));
-  if (restore) return sim_t(restore_from_checkpoint, p, pairs, walls, slab, box, verlet_list(2e-4), rs);
-  return sim_t(p, pairs, walls, slab, box, verlet_list(2e-4), rs);
+  return rs;
+}
+
+sim_t make(const particle_store<true>& p, std::int64_t order_every, int threads = 1) {
+  return shaken_mixture::make(p, ordered_every(order_every, threads));
 }
 
 /// Sphere k's slot in s.
@@ -175,11 +167,7 @@ TEST_CASE("a renumbering in the middle of contacts carries their histories, reve
   std::size_t live = 0, reversed = 0, compared = 0;
   for (int fork = 0; fork < 8; ++fork) {
     plain.run(4000);
-    binary_writer w;
-    plain.save(w);
-    auto ordered = make(mixture(), 1, 1, true);
-    binary_reader r(w.bytes());
-    ordered.load(r);
+    auto ordered = shaken_mixture::restored(plain, mixture(), ordered_every(1));
     REQUIRE(ordered.renumberings() == 0);
     auto twin = plain; // the unrenumbered run from the same state
     for (int k = 0; k < 5000 && ordered.renumberings() == 0; ++k) {
@@ -216,11 +204,7 @@ TEST_CASE("a renumbered run resumes bit-identically from a checkpoint and does n
           "[spatial_order]") {
   auto a = make(mixture(), 1);
   a.run(20000);
-  binary_writer w;
-  a.save(w);
-  auto b = make(mixture(), 1, 1, true);
-  binary_reader r(w.bytes());
-  b.load(r);
+  auto b = shaken_mixture::restored(a, mixture(), ordered_every(1));
   CHECK(b.renumberings() == a.renumberings());
   auto c = make(mixture(), 1, 2);
   a.run(20000);
@@ -270,15 +254,7 @@ TEST_CASE("a renumbered run names spheres by id in faults and dumps", "[spatial_
 
 TEST_CASE("spatial order is refused with a negative interval and on the skip path", "[spatial_order]") {
   CHECK_THROWS_AS(make(mixture(), -1), invalid_parameter);
-  const std::vector<material> mats{material{}, material{}};
-  periodic_xy box;
-  box.length = vec3(L, L, 0);
-  run_settings rs;
-  rs.dt = 4e-7;
-  rs.spatial_order_every = 1;
+  run_settings rs = ordered_every(1);
   rs.skip_free_flight = true;
-  CHECK_THROWS_AS(sim_t(mixture(), material_pair_table<hertz_mindlin>(mats, convention::lammps_2021),
-                        material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021),
-                        make_slab(H, sinusoidal_motion::paper(0.31e-3, 890)), box, verlet_list(2e-4), rs),
-                  invalid_parameter);
+  CHECK_THROWS_AS(shaken_mixture::make(mixture(), rs), invalid_parameter);
 }
