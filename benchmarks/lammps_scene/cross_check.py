@@ -26,6 +26,7 @@ import concurrent.futures as cf
 import json
 import math
 import os
+import shlex
 import sys
 import time
 
@@ -103,8 +104,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="simulations run at once")
     ap.add_argument("--nstyle", default="bin", help="LAMMPS neighbor style")
     ap.add_argument("--reuse", action="store_true", help="analyse existing runs in --out")
+    ap.add_argument("--granular-args", default="", help="more vibrated_mixture options, e.g. '--free-flight skip'")
     args = ap.parse_args()
-    scene_keys = ("L", "phi_large", "phi_small", "d_small", "t_end", "t_sample", "frames_per_period")
+    scene_keys = ("L", "phi_large", "phi_small", "d_small", "t_end", "t_sample", "frames_per_period", "granular_args")
     pfile = os.path.join(args.out, "params.json")
     if args.reuse:  # analyse the runs with the scene they were made with, whatever the flags say
         for k, v in json.load(open(pfile)).items():
@@ -135,6 +137,8 @@ def main():
         args.vm, vm_desc = common.snapshot_vm(args.vm, args.out)
         open(os.path.join(args.out, "binary.txt"), "w").write(vm_desc + "\n")
     print(f"granular: {vm_desc}", flush=True)
+    if args.granular_args:
+        print(f"granular options: {args.granular_args}", flush=True)
     print(f"machine: {common.machine()}; LAMMPS {common.lammps_version()}; load {common.loadavg()}", flush=True)
     print(f"scene: L = {sc.L} m, (phi_l, phi_s) = ({sc.phi_large}, {sc.phi_small}), d_s = {sc.d_small}, "
           f"{nsteps} steps of {sc.dt} s, frames every {every} steps from step {first} to {last} "
@@ -156,7 +160,7 @@ def main():
                              dump=os.path.join(d, "lammps.dump"), dfirst=first, devery=every, thermo=20000)
         gvm = ["--init-from", data, "--out", os.path.join(d, "granular"), "--overwrite", "--t-end", repr(args.t_end),
                "--t-sample", repr(t_sample), "--sample-every", str(every), "--dump-every", str(every),
-               "--checkpoint-every", str(10 * nsteps)] + sc.vm_args()
+               "--checkpoint-every", str(10 * nsteps)] + sc.vm_args() + shlex.split(args.granular_args)
         jobs.append(("lammps", s, lmp, os.path.join(d, "lammps.log")))
         jobs.append(("granular", s, gvm, os.path.join(d, "granular.log")))
 
