@@ -320,9 +320,27 @@ def status(args):
     return 0
 
 
+def seed_band(seeds, key):
+    """Window centres, mean over seeds and its standard error (the scatter between seeds) for
+    the windows that every seed has; an empty band for fewer than two seeds."""
+    by_window = {}
+    for rs in seeds.values():
+        for r in rs:
+            by_window.setdefault((float(r["t0"]), float(r["t1"])), []).append(float(r[key]))
+    mid, mean, err = [], [], []
+    for (t0, t1), v in sorted(by_window.items()):
+        if len(seeds) < 2 or len(v) != len(seeds):
+            continue
+        mid.append(0.5 * (t0 + t1))
+        mean.append(statistics.fmean(v))
+        err.append(statistics.stdev(v) / math.sqrt(len(v)))
+    return mid, mean, err
+
+
 def plot(args):
     """Psi6 and the contact peak of g(R) against time, one panel per state point, a line per seed,
-    the patch null's 95th percentile dashed: <store>/<series>/windows.png."""
+    the patch null's 95th percentile dashed, and the mean over seeds with its standard error
+    (the scatter between seeds) in black and grey: <store>/<series>/windows.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -344,6 +362,12 @@ def plot(args):
             null = [float(r["psi6_null_p95"]) if r.get("psi6_null_p95") else float("nan") for r in rs]
             axes[0][c].plot(mid, null, "--", color=line.get_color(), lw=0.8)
             axes[1][c].plot(mid, [float(r["g_contact"]) for r in rs], "o-", ms=3, color=line.get_color())
+        for row, key in ((0, "psi6"), (1, "g_contact")):
+            bm, bv, be = seed_band(seeds, key)
+            if bm:
+                lo, hi = [v - e for v, e in zip(bv, be)], [v + e for v, e in zip(bv, be)]
+                axes[row][c].fill_between(bm, lo, hi, color="0.6", alpha=0.5, lw=0)
+                axes[row][c].plot(bm, bv, "k-", lw=1.8, label=f"mean of {len(seeds)} seeds +- seed error" if row == 0 else None)
         axes[0][c].set_title(g)
         axes[0][c].set_ylabel("Psi6 (dashed: patch null p95)")
         axes[1][c].set_ylabel("contact peak of g(R)")
