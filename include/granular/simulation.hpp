@@ -396,6 +396,7 @@ private:
   /// Renumber the spheres in cell order: every per-sphere array, the ids, the wall histories
   /// and the list (whose rebuild follows at once). The cell is the largest diameter.
   void renumber() {
+    if (p_.size() == 0) return;
     const real cell = 2 * *std::max_element(p_.radius.begin(), p_.radius.end());
     const std::vector<index_t> order = cell_order(p_.position, cell);
     const std::vector<index_t> new_of_old = inverse_order(order);

@@ -105,6 +105,11 @@ TEST_CASE("cell_order sorts by cell with x slowest and is a deterministic permut
   CHECK(cell_order(x, 0.1) == order);
   const auto inv = inverse_order(order);
   for (std::size_t k = 0; k < order.size(); ++k) CHECK(inv[order[k]] == index_t(k));
+  // a sphere far away (an open box) widens the cells instead of overflowing the keys
+  x.emplace_back(1e9, -1e9, 1e9);
+  const auto far = cell_order(x, 0.1);
+  CHECK(std::set<index_t>(far.begin(), far.end()).size() == x.size());
+  CHECK(far.back() == index_t(x.size() - 1));
 }
 
 TEST_CASE("a renumbered list keeps its pairs sorted and reverses the history of a pair that turns over",

@@ -21,7 +21,8 @@
 namespace granular {
 
 /// The permutation that sorts positions by cell of width `cell` (x slowest, then y, then z),
-/// ties kept in their present order, so the result is deterministic.
+/// ties kept in their present order, so the result is deterministic. An axis spans at most
+/// 2^21 cells (wider cells where spheres spread far, as in an open box), so keys never overflow.
 inline std::vector<index_t> cell_order(const std::vector<vec3>& x, real cell) {
   const std::size_t n = x.size();
   std::vector<index_t> order(n);
@@ -31,13 +32,18 @@ inline std::vector<index_t> cell_order(const std::vector<vec3>& x, real cell) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
+  constexpr real max_cells = real(1 << 21);
   std::uint64_t cells[3];
-  for (int a = 0; a < 3; ++a) cells[a] = static_cast<std::uint64_t>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+  real width[3];
+  for (int a = 0; a < 3; ++a) {
+    width[a] = std::max(cell, (hi[a] - lo[a]) / (max_cells - 1));
+    cells[a] = static_cast<std::uint64_t>(std::floor((hi[a] - lo[a]) / width[a])) + 1;
+  }
   std::vector<std::pair<std::uint64_t, index_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t c[3];
     for (int a = 0; a < 3; ++a)
-      c[a] = std::min(static_cast<std::uint64_t>(std::floor((x[i][a] - lo[a]) / cell)), cells[a] - 1);
+      c[a] = std::min(static_cast<std::uint64_t>(std::floor((x[i][a] - lo[a]) / width[a])), cells[a] - 1);
     key[i] = {(c[0] * cells[1] + c[1]) * cells[2] + c[2], static_cast<index_t>(i)};
   }
   std::sort(key.begin(), key.end());
