@@ -311,13 +311,17 @@ def status(args):
         if len(vs) < 2:
             print(f"{g:28s} 1 seed: no seed error")
             continue
-        d = [v["fifth"] - v["fourth"] for v in vs]
-        m, e = statistics.fmean(d), statistics.stdev(d) / math.sqrt(len(d))
-        a = statistics.fmean(v["fifth"] for v in vs)
-        ea = statistics.stdev([v["fifth"] for v in vs]) / math.sqrt(len(vs))
+        m, e = seed_mean(v["fifth"] - v["fourth"] for v in vs)
+        a, ea = seed_mean(v["fifth"] for v in vs)
         print(f"{g:28s} {len(vs)} seeds, {vs[0]['from']:g}-{vs[0]['to']:g} s: Psi6 in the last fifth {a:.3f} +- {ea:.3f}; "
               f"change from the 4th {m:+.3f} +- {e:.3f}: {'levelled off' if abs(m) <= e else 'still moving'}")
     return 0
+
+
+def seed_mean(values):
+    """Mean over seeds and its standard error (the scatter between seeds); needs two or more."""
+    v = list(values)
+    return statistics.fmean(v), statistics.stdev(v) / math.sqrt(len(v))
 
 
 def seed_band(seeds, key):
@@ -331,9 +335,10 @@ def seed_band(seeds, key):
     for (t0, t1), v in sorted(by_window.items()):
         if len(seeds) < 2 or len(v) != len(seeds):
             continue
+        m, e = seed_mean(v)
         mid.append(0.5 * (t0 + t1))
-        mean.append(statistics.fmean(v))
-        err.append(statistics.stdev(v) / math.sqrt(len(v)))
+        mean.append(m)
+        err.append(e)
     return mid, mean, err
 
 
