@@ -49,11 +49,7 @@ int main(int argc, char** argv) {
   chain.run(warm);
   const particle_store<true> plain = chain.particles();
   particle_store<true> sorted = plain;
-  const auto order = cell_order(sorted.position, 2 * *std::max_element(sorted.radius.begin(), sorted.radius.end()));
-  apply_order(sorted.position, order); apply_order(sorted.velocity, order); apply_order(sorted.force, order);
-  apply_order(sorted.radius, order); apply_order(sorted.mass, order); apply_order(sorted.inv_mass, order);
-  apply_order(sorted.species, order); apply_order(sorted.rotation.omega, order);
-  apply_order(sorted.rotation.torque, order); apply_order(sorted.rotation.inv_inertia, order);
+  apply_order(sorted, cell_order(sorted)); // as simulation::renumber does
   std::printf("%zu spheres, (%.2f, %.2f), L = %g m, %ld steps per run from t = %.3f s, %d repeats\n", plain.size(), phil, phis, L,
               steps, chain.time(), repeats);
   std::vector<double> skip_plain, skip_sorted, step_plain, step_sorted, r_skip, r_step;

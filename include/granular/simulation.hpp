@@ -193,7 +193,7 @@ public:
   void save(Archive& a) const {
     a.put(std::uint64_t{p_.size()});
     a.put(n_);
-    particle_fields(p_, [&](const auto& field) { a.put(field); });
+    p_.for_each_field([&](const auto& field) { a.put(field); });
     list_.save(a);
     wall_pass_.save(a);
     // One byte of flags: 1 = the free-flight state follows, 2 = the ids follow (a file
@@ -218,7 +218,7 @@ public:
       throw invalid_parameter("checkpoint holds " + std::to_string(n) + " particles, the scene has " +
                               std::to_string(p_.size()));
     a.get(n_);
-    particle_fields(p_, [&](auto& field) { a.get(field); });
+    p_.for_each_field([&](auto& field) { a.get(field); });
     list_.load(a);
     wall_pass_.load(a);
     std::uint8_t flags = 0;
@@ -394,13 +394,12 @@ private:
   }
 
   /// Renumber the spheres in cell order: every per-sphere array, the ids, the wall histories
-  /// and the list (whose rebuild follows at once). The cell is the largest diameter.
+  /// and the list (whose rebuild follows at once).
   void renumber() {
     if (p_.size() == 0) return;
-    const real cell = 2 * *std::max_element(p_.radius.begin(), p_.radius.end());
-    const std::vector<index_t> order = cell_order(p_.position, cell);
+    const std::vector<index_t> order = cell_order(p_);
     const std::vector<index_t> new_of_old = inverse_order(order);
-    particle_fields(p_, [&](auto& field) { apply_order(field, order); });
+    apply_order(p_, order);
     wall_pass_.renumber(order);
     list_.renumber(new_of_old);
     if (ids_.empty()) ids_ = order;
@@ -429,16 +428,6 @@ private:
     verdict(team<false>{});
     profile_ = {};
     if (fault_) fault_by_id().raise();
-  }
-
-  /// Every per-particle field a checkpoint holds, in its order.
-  template <class Store, class F>
-  static void particle_fields(Store& p, F&& f) {
-    f(p.position); f(p.velocity); f(p.force);
-    f(p.radius); f(p.mass); f(p.inv_mass); f(p.species);
-    if constexpr (has_friction) {
-      f(p.rotation.omega); f(p.rotation.torque); f(p.rotation.inv_inertia);
-    }
   }
 
   /// Raw, non-aliasing pointers to the fields the integrator touches.

@@ -3,6 +3,7 @@
 // Rotational fields (angular velocity, torque, inverse inertia) exist only when the scene's
 // contact law needs them: a frictionless scene carries no storage for them at all.
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include <granular/core/types.hpp>
@@ -33,6 +34,12 @@ struct particle_store {
 
   std::size_t size() const { return position.size(); }
 
+  /// f(field) for every per-particle array, always in this order (a checkpoint's layout).
+  template <class F>
+  void for_each_field(F&& f) { fields(*this, f); }
+  template <class F>
+  void for_each_field(F&& f) const { fields(*this, f); }
+
   /// Append a solid sphere of given radius and density; returns its index.
   index_t add(const vec3& x, const vec3& v, real r, real density, species_t s = 0) {
     const real m = density * (4.0 / 3.0) * pi * r * r * r;
@@ -53,13 +60,19 @@ struct particle_store {
 
   /// Bytes held by the per-particle arrays (capacity, not size).
   std::size_t memory_bytes() const {
-    std::size_t b = (position.capacity() + velocity.capacity() + force.capacity()) * sizeof(vec3) +
-                    (radius.capacity() + mass.capacity() + inv_mass.capacity()) * sizeof(real) +
-                    species.capacity() * sizeof(species_t);
-    if constexpr (Rotation)
-      b += (rotation.omega.capacity() + rotation.torque.capacity()) * sizeof(vec3) +
-           rotation.inv_inertia.capacity() * sizeof(real);
+    std::size_t b = 0;
+    for_each_field([&](const auto& field) { b += field.capacity() * sizeof(typename std::decay_t<decltype(field)>::value_type); });
     return b;
+  }
+
+private:
+  template <class Self, class F>
+  static void fields(Self& p, F& f) {
+    f(p.position); f(p.velocity); f(p.force);
+    f(p.radius); f(p.mass); f(p.inv_mass); f(p.species);
+    if constexpr (Rotation) {
+      f(p.rotation.omega); f(p.rotation.torque); f(p.rotation.inv_inertia);
+    }
   }
 };
 

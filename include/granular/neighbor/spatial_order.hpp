@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include <granular/core/particles.hpp>
 #include <granular/core/types.hpp>
 
 namespace granular {
@@ -51,6 +52,14 @@ inline std::vector<index_t> cell_order(const std::vector<vec3>& x, real cell) {
   return order;
 }
 
+/// The cell order of a store's spheres, cells of one largest diameter (a sphere's partners are
+/// then in its own cell or the next ones).
+template <bool Rot>
+std::vector<index_t> cell_order(const particle_store<Rot>& p) {
+  if (p.size() == 0) return {};
+  return cell_order(p.position, 2 * *std::max_element(p.radius.begin(), p.radius.end()));
+}
+
 /// The inverse of a renumbering: new_of_old[order[k]] = k.
 inline std::vector<index_t> inverse_order(const std::vector<index_t>& order) {
   std::vector<index_t> inv(order.size());
@@ -65,6 +74,12 @@ void apply_order(std::vector<T, A>& v, const std::vector<index_t>& order) {
   out.reserve(v.size());
   for (const index_t o : order) out.push_back(v[o]);
   v.swap(out);
+}
+
+/// Every per-particle array of p renumbered: slot k now holds the sphere of old slot order[k].
+template <bool Rot>
+void apply_order(particle_store<Rot>& p, const std::vector<index_t>& order) {
+  p.for_each_field([&](auto& field) { apply_order(field, order); });
 }
 
 } // namespace granular
