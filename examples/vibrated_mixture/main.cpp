@@ -184,6 +184,11 @@ int main(int argc, char** argv) {
             throw invalid_parameter("--fresh-outputs: " + dir.file(f).string() +
                                     " exists and is not empty; it would be replaced (move it away first, or resume without --fresh-outputs)");
       const auto sizes = dir.load(outputs, *sim, st); // nothing opened yet: a refusal below leaves the directory as it was
+      if (!c.free_flight_switches.empty() && c.free_flight_switches.back().first < 0) {
+        c.free_flight_switches.back().first = sim->step_count();
+        std::fprintf(stderr, "vibrated_mixture: --free-flight %s from step %lld on (the checkpoint's state continued on the other path)\n",
+                     c.free_flight.c_str(), static_cast<long long>(sim->step_count()));
+      }
       if (sim->time() > c.t_end + 0.5 * c.dt)
         throw invalid_parameter("t-end = " + detail::num(c.t_end) + " s is before the checkpoint at t = " + detail::num(sim->time()) + " s");
       if (fresh_outputs) {

@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -46,6 +48,9 @@ struct run_config {
   std::string init_from;
   std::string out = "run";
   std::int64_t outputs_from_step = 0; ///< series.csv and the dump start here (--resume --fresh-outputs)
+  /// (step, mode) of each change of --free-flight on resume: the physics is the same on both
+  /// paths (docs/free-flight.md), so a long run may go on with the faster one.
+  std::vector<std::pair<std::int64_t, std::string>> free_flight_switches;
 };
 
 inline void to_json(nlohmann::json& j, const run_config& c) {
@@ -57,7 +62,7 @@ inline void to_json(nlohmann::json& j, const run_config& c) {
                      {"dump_every", c.dump_every}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
                      {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"spatial_order", c.spatial_order}, {"init", c.init},
                      {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out},
-                     {"outputs_from_step", c.outputs_from_step}};
+                     {"outputs_from_step", c.outputs_from_step}, {"free_flight_switches", c.free_flight_switches}};
 }
 
 inline void from_json(const nlohmann::json& j, run_config& c) {
@@ -73,7 +78,7 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   c.spatial_order = 0; // a run recorded before renumbering existed was never renumbered
   get("spatial_order", c.spatial_order); get("init", c.init);
   get("init_speed", c.init_speed); get("init_from", c.init_from); get("out", c.out);
-  get("outputs_from_step", c.outputs_from_step);
+  get("outputs_from_step", c.outputs_from_step); get("free_flight_switches", c.free_flight_switches);
 }
 
 /// The command-line options of a run (every one also settable from --config FILE).
@@ -146,13 +151,13 @@ inline void parse_dt(run_config& c, const std::string& text) {
 /// other option given would silently disagree with the run, so it is refused, by name.
 inline run_config resumed_config(const CLI::App& app, const std::string& dir, const run_config& given) {
   const std::set<std::string> may_change{"--resume", "--t-end", "--threads", "--thread-probe-steps", "--stop-after-steps", "--unsafe-dt",
-                                         "--fresh-outputs"};
+                                         "--fresh-outputs", "--free-flight"};
   std::string fixed;
   for (const CLI::Option* o : app.get_options())
     if (o->count() > 0 && !may_change.count(o->get_name())) fixed += (fixed.empty() ? "" : ", ") + o->get_name();
   if (!fixed.empty())
     throw granular::invalid_parameter("--resume " + dir + ": " + fixed +
-                                      " cannot change on resume (fixed by its config.json); allowed: --t-end, --threads, --thread-probe-steps, --stop-after-steps, --fresh-outputs");
+                                      " cannot change on resume (fixed by its config.json); allowed: --t-end, --threads, --thread-probe-steps, --stop-after-steps, --fresh-outputs, --free-flight");
   std::ifstream f(std::filesystem::path(dir) / "config.json");
   if (!f) throw granular::invalid_parameter("--resume " + dir + ": no config.json (not a vibrated_mixture run directory)");
   run_config c = nlohmann::json::parse(f).get<run_config>();
@@ -160,5 +165,10 @@ inline run_config resumed_config(const CLI::App& app, const std::string& dir, co
   if (app.get_option("--t-end")->count() > 0) c.t_end = given.t_end;
   if (app.get_option("--threads")->count() > 0) c.threads = given.threads;
   if (app.get_option("--thread-probe-steps")->count() > 0) c.thread_probe_steps = given.thread_probe_steps;
+  if (app.get_option("--free-flight")->count() > 0 && given.free_flight != c.free_flight) {
+    c.free_flight = given.free_flight;
+    if (c.free_flight == "skip") c.spatial_order = 0; // the spheres keep the order (and ids) they have
+    c.free_flight_switches.emplace_back(-1, c.free_flight); // the step is the checkpoint's, set once it is read
+  }
   return c;
 }

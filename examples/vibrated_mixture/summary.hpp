@@ -46,6 +46,11 @@ nlohmann::ordered_json free_flight_json(const run_config& c, const Sim& sim) {
                            {"events_per_sphere_step", static_cast<double>(f.events) / n},
                            {"wakes_by_contact_per_sphere_step", static_cast<double>(f.wakes_by_contact) / n},
                            {"row_refreshes_per_sphere_step", static_cast<double>(f.row_refreshes) / n}};
+  if (!c.free_flight_switches.empty()) { // the counts above are those since the last switch
+    nlohmann::ordered_json sw = nlohmann::ordered_json::array();
+    for (const auto& [step, mode] : c.free_flight_switches) sw.push_back({{"step", step}, {"mode", mode}});
+    j["switches"] = sw;
+  }
   if (c.audit) j["audit"] = {{"checked_steps", f.audit_steps}, {"missed", f.audit_missed}, {"late", f.audit_late}};
   return j;
 }

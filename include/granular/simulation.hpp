@@ -129,7 +129,7 @@ public:
         fault_ = {};
         timer_.start();
         free_flight_sequencer<simulation>::run(*this, steps);
-        if (fault_) fault_.raise();
+        if (fault_) fault_by_id().raise();
         return;
       }
     }
@@ -235,15 +235,19 @@ public:
       if (ids_.size() != p_.size()) throw invalid_parameter("checkpoint holds " + std::to_string(ids_.size()) + " ids for " + std::to_string(p_.size()) + " particles");
       slot_by_id_ = inverse_order(ids_);
     }
-    if (skipping != std::uint8_t{s_.skip_free_flight})
-      throw invalid_parameter(std::string("checkpoint was written ") + (skipping ? "with" : "without") +
-                              " free-flight skipping, the simulation runs " + (s_.skip_free_flight ? "with" : "without"));
     if (skipping) {
       ff_.load(a);
       rows_.load(a);
       touched_at_.assign(ff_.size(), -1);
       turn_.assign(ff_.size(), -1);
       clearance_.assign(ff_.size(), {});
+      if (!s_.skip_free_flight) leave_free_flight();
+    } else {
+      // A state of the step path continued with skipping: the first run() starts the skip
+      // path from it (everyone awake, the touching pairs' histories taken from the list), as
+      // it does for a new scene.
+      ff_ = free_flight_schedule{};
+      rows_ = local_verlet_rows<history_type>{};
     }
   }
 
@@ -460,6 +464,48 @@ private:
 
   void wrap_positions() {
     for (auto& x : p_.position) boundary_.wrap(x);
+  }
+
+  /// A state of the skip path (loaded) continued on the step path. A checkpoint is written
+  /// between run() calls, when every sleeper already holds its exact state at this step; what
+  /// the step path lacks is the sleepers' free-flight force and torque (a sleeper touches
+  /// nothing), a list of the current positions, and the contact histories, which the skip path
+  /// keeps in its rows.
+  void leave_free_flight() {
+    if constexpr (can_skip_free_flight) {
+      const std::size_t n = p_.size();
+      if (ff_.size() != n) throw invalid_parameter("checkpoint holds a free-flight state of " + std::to_string(ff_.size()) + " spheres for " + std::to_string(n));
+      for (std::size_t i = 0; i < n; ++i)
+        if (!ff_.awake(i)) {
+          p_.force[i] = p_.mass[i] * s_.gravity;
+          p_.rotation.torque[i].setZero();
+        }
+      wrap_positions();
+      list_.rebuild(team<false>{}, p_, boundary_);
+      const auto& l = list_.pairs();
+      for (std::size_t i = 0; i < n; ++i)
+        for (index_t k = l.begin(i); k < l.end(i); ++k) {
+          list_.forget(k); // the list's own histories are those of the skip path's start
+          const auto id = rows_.find(static_cast<index_t>(i), l.partner[k]);
+          if (id < 0 || !rows_.touching(static_cast<index_t>(id))) continue;
+          list_.history(k) = rows_.history(static_cast<index_t>(id));
+          list_.mark_touching(k);
+        }
+      for (std::size_t i = 0; i < n; ++i) // a touching pair out of the list's range cannot exist: the rows' skin is the list's
+        for (const auto& e : rows_.row(i))
+          if (rows_.touching(e.pair) && static_cast<index_t>(i) < e.partner && !list_has(static_cast<index_t>(i), e.partner))
+            throw std::logic_error("simulation: a touching pair of the skip path is out of the list's range");
+      ff_ = free_flight_schedule{};
+      rows_ = local_verlet_rows<history_type>{};
+    } else {
+      throw invalid_parameter("checkpoint was written with free-flight skipping, which this scene cannot do");
+    }
+  }
+  bool list_has(index_t i, index_t j) const {
+    const auto& l = list_.pairs();
+    for (index_t k = l.begin(static_cast<std::size_t>(i)); k < l.end(static_cast<std::size_t>(i)); ++k)
+      if (l.partner[k] == j) return true;
+    return false;
   }
 
   particles_type p_;

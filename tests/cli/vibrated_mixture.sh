@@ -265,4 +265,46 @@ $PY -c "import json; p='$T/old/config.json'; c=json.load(open(p)); del c['spatia
 check "[ $rc -eq 0 ] && cmp -s '$T/so0/dump.lammpstrj' '$T/old/dump.lammpstrj'" "a config.json without spatial_order did not resume as unrenumbered (rc $rc): $(tail -1 "$T/old.err")"
 refuse order_skip 'spatial-order = 2 needs --free-flight step' --spatial-order 2 --free-flight skip
 
+# 17. --free-flight may change on resume (the same physics on both paths): a renumbered step run
+#     paused at step 4444 and resumed with skip, and a skip run resumed with step, keep their
+#     frames before the switch byte for byte and stay within 1e-9 m of the path they left at
+#     the next two frames (556 and 1556 steps on); config.json and summary.json record the step
+#     of the switch, and the skip part keeps the ids of the renumbered run.
+"$V" --out "$T/ste" "${EARLY[@]}" 2>/dev/null
+"$V" --out "$T/sw1" "${EARLY[@]}" --stop-after-steps 4444 2>/dev/null
+"$V" --resume "$T/sw1" --free-flight skip 2>"$T/sw1.err"; rc=$?
+"$V" --out "$T/ffe" "${EARLY[@]}" --free-flight skip 2>/dev/null
+"$V" --out "$T/sw2" "${EARLY[@]}" --free-flight skip --stop-after-steps 4444 2>/dev/null
+"$V" --resume "$T/sw2" --free-flight step 2>"$T/sw2.err"; rc2=$?
+check "[ $rc -eq 0 ] && [ $rc2 -eq 0 ] && grep -q 'free-flight skip from step 4444 on' '$T/sw1.err'" "switched runs: rc $rc/$rc2: $(tail -1 "$T/sw1.err") $(tail -1 "$T/sw2.err")"
+check "$PY - '$T/ste' '$T/sw1' '$T/ffe' '$T/sw2' <<'PYEOF'
+import json, sys
+def frames(path):
+    out = []
+    for f in open(path).read().split('ITEM: TIMESTEP')[1:]:
+        rows = f.split('ITEM: ATOMS id type radius x y z vx vy vz')[1].split(chr(10))[1:-1]
+        out.append((int(f.split()[0]), [list(map(float, r.split())) for r in rows]))
+    return out
+def compare(left, switched, mode, renumbered):
+    fa, fb = frames(left + '/dump.lammpstrj'), frames(switched + '/dump.lammpstrj')
+    assert [s for s, _ in fa] == [s for s, _ in fb] and len(fa) == 10, (len(fa), len(fb))
+    for (s, a), (_, b) in zip(fa, fb):
+        assert [r[0] for r in b] == list(range(1, len(b) + 1))
+        if s < 4444:
+            assert a == b, s
+        elif s < 6500:
+            L = json.load(open(left + '/config.json'))['L'] # x and y by minimum image (a sleeper may sit outside the box)
+            d = max(min(abs(p - q), abs(abs(p - q) - (L if k < 2 else 0))) for ra, rb in zip(a, b) for k, (p, q) in enumerate(zip(ra[3:6], rb[3:6])))
+            assert 0 <= d < 1e-9, (s, d)
+    c, f = json.load(open(switched + '/config.json')), json.load(open(switched + '/summary.json'))['free_flight']
+    assert c['free_flight'] == mode and c['free_flight_switches'] == [[4444, mode]], c
+    assert f['mode'] == mode and f['switches'] == [{'step': 4444, 'mode': mode}], f
+    assert (f['awake_fraction'] < 0.9) == (mode == 'skip'), f
+    assert (json.load(open(switched + '/summary.json'))['renumberings'] > 0) == renumbered
+    if mode == 'skip':
+        assert c['spatial_order'] == 0
+compare(sys.argv[1], sys.argv[2], 'skip', True)
+compare(sys.argv[3], sys.argv[4], 'step', False)
+PYEOF" "a run that changed path on resume does not follow the path it left"
+
 finish

@@ -123,3 +123,62 @@ TEST_CASE("clearances only skip checks that cannot find a contact: the run is bi
   }
   CHECK(with.free_flight().events == without.free_flight().events);
 }
+
+namespace {
+/// Largest distance between the spheres of two runs of the same scene (minimum image).
+real largest_distance(const sim_t& a, const sim_t& b) {
+  real worst = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    vec3 d = a.particles().position[i] - b.particles().position[i];
+    a.boundary().minimum_image(d);
+    worst = std::max(worst, d.norm());
+  }
+  return worst;
+}
+} // namespace
+
+TEST_CASE("a run changes path at a checkpoint: step to skip and skip to step follow the path they leave", "[free_flight][skip]") {
+  // Both paths integrate the same physics; a state saved by one and loaded by the other goes on
+  // as the first would have (the lockstep bound of the test above, from a shaken state with
+  // live contacts whose histories must cross over).
+  run_settings step_rs, skip_rs;
+  skip_rs.skip_free_flight = true;
+  for (const bool from_skip : {false, true}) {
+    DYNAMIC_SECTION((from_skip ? "skip to step" : "step to skip")) {
+      auto a = make(mixture(), from_skip);
+      a.run(20000);
+      for (int k = 0; k < 20000 && a.pair_contacts() == 0; ++k) a.run(1); // switch with pairs in contact:
+      REQUIRE(a.pair_contacts() > 0);                                     // their histories cross over
+      auto b = shaken_mixture::restored(a, mixture(), from_skip ? step_rs : skip_rs);
+      std::vector<std::size_t> ca, cb;
+      integrate(a, 2000, every(1, [&](const sim_t& s) { ca.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
+      integrate(b, 2000, every(1, [&](const sim_t& s) { cb.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
+      CHECK(ca == cb);
+      const real worst = largest_distance(a, b);
+      INFO("largest position difference 2000 steps after the switch: " << worst << " m");
+      CHECK(worst < 1e-9);
+      CHECK((from_skip ? a : b).free_flight().awake_sphere_steps < (from_skip ? a : b).free_flight().sphere_steps);
+      CHECK((from_skip ? b : a).free_flight().sphere_steps == 0); // the step path keeps no free-flight state
+    }
+  }
+}
+
+TEST_CASE("a run that changes path twice resumes on its first path as if it had stayed", "[free_flight][skip]") {
+  // skip -> step -> skip with the contact histories (not only positions) carried both ways:
+  // without them the tangential springs restart at zero and the runs part by far more.
+  run_settings step_rs, skip_rs;
+  skip_rs.skip_free_flight = true;
+  auto a = make(mixture(), true);
+  a.run(20000);
+  for (int k = 0; k < 20000 && a.pair_contacts() == 0; ++k) a.run(1);
+  REQUIRE(a.pair_contacts() > 0);
+  auto b = shaken_mixture::restored(a, mixture(), step_rs);
+  b.run(500);
+  auto c = shaken_mixture::restored(b, mixture(), skip_rs);
+  a.run(500);
+  c.run(1500);
+  a.run(1500);
+  const real worst = largest_distance(a, c);
+  INFO("largest position difference: " << worst << " m");
+  CHECK(worst < 1e-9);
+}

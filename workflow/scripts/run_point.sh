@@ -7,8 +7,9 @@
 # checkpoint.bin and its outputs so far, and the next attempt continues it bit-identically with
 # `vibrated_mixture --resume`. The rule is:
 #   - RUN_DIR/checkpoint.bin exists and RUN_DIR/workflow_args.txt holds the options asked for now,
-#     apart from --t-end: resume, to the t_end asked for now (a longer t_end extends the run; one
-#     before the checkpoint is refused). A run without its outputs (restored from the bank of
+#     apart from --t-end and --free-flight: resume, to the t_end asked for now (a longer t_end
+#     extends the run; one before the checkpoint is refused), on the free-flight path asked for
+#     now (a series may move a long run to the faster path; config.json records the step). A run without its outputs (restored from the bank of
 #     scripts/long_runs.py) resumes with --fresh-outputs. For an interrupted run this continues it; for a run that had finished
 #     (Snakemake reruns it, e.g. after an edit of the Snakefile) it only rewrites summary.json
 #     from the final checkpoint, in a second: runs are deterministic, so recomputing a finished
@@ -22,11 +23,15 @@ prog="$1" dir="$2" threads="$3"
 shift 3
 stamp="$dir/workflow_args.txt"
 want="$(printf '%s\n' "$@")"
-# the options without --t-end: a run that matches them but stopped short of (or at) another
-# t_end is extended, not restarted (vibrated_mixture --resume DIR --t-end T)
-without_t_end() { awk 'skip { skip = 0; next } $0 == "--t-end" { skip = 1; next } { print }'; }
+# the options without --t-end and --free-flight: a run that matches them but stopped short of (or
+# at) another t_end is extended, not restarted (vibrated_mixture --resume DIR --t-end T
+# [--free-flight MODE])
+without_t_end() { awk 'skip { skip = 0; next } $0 == "--t-end" || $0 == "--free-flight" { skip = 1; next } { print }'; }
 t_end=()
-for ((i = 1; i < $#; i++)); do [[ "${!i}" == "--t-end" ]] && { j=$((i + 1)); t_end=(--t-end "${!j}"); }; done
+for ((i = 1; i < $#; i++)); do
+  j=$((i + 1))
+  [[ "${!i}" == "--t-end" || "${!i}" == "--free-flight" ]] && t_end+=("${!i}" "${!j}")
+done
 echo "run_point: $(date -u +%FT%TZ) on $(hostname)${SLURM_JOB_ID:+ in Slurm job $SLURM_JOB_ID}: $dir"
 if [[ -s "$dir/checkpoint.bin" && -f "$stamp" && "$(without_t_end < "$stamp")" == "$(printf '%s\n' "$want" | without_t_end)" ]]; then
   # a run restored from its bank (scripts/long_runs.py restore) has no outputs: they start afresh
