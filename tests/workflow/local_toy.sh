@@ -188,4 +188,17 @@ check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the ban
 "${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
+# 7. A series may move a point to the other free-flight path between sessions: a changed
+#    free_flight resumes the point from its checkpoint on that path (not restarted), and its
+#    config.json records the step of the switch.
+other=$(/usr/bin/python3 -c "import json; print('step' if json.load(open('$T/e/runs/toy2/$p/config.json'))['free_flight'] == 'skip' else 'skip')")
+SM_EXTRA="profiles={toy: {overrides: {L: 0.02, t_end: 0.007, t_sample: 0.001, sample_every: 1000, checkpoint_every: 2000, free_flight: $other}}}" \
+  sm "$T/e" runs_toy2 > "$T/g.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'resuming from .*--free-flight $other' '$T/e/runs/toy2/$p/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/e/runs/toy2/$p/workflow_simulate.log' && /usr/bin/python3 - '$T/e/runs/toy2/$p' $other <<'PYEOF'
+import json, sys
+c, s = json.load(open(sys.argv[1] + '/config.json')), json.load(open(sys.argv[1] + '/summary.json'))
+assert c['free_flight'] == sys.argv[2] and c['free_flight_switches'] == [[15000, sys.argv[2]]], c
+assert s['finished'] and s['free_flight']['mode'] == sys.argv[2], s['free_flight']
+PYEOF" "a changed free_flight did not continue the point on the other path (rc $rc): $(tail -3 "$T/e/runs/toy2/$p/workflow_simulate.log")"
+
 finish
