@@ -11,6 +11,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
     python3 scripts/long_runs.py plot --series finding2         # Psi6 and g(R) peak against time
+    python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -385,17 +386,43 @@ def plot(args):
     return 0
 
 
+def table(args):
+    """The markdown table of docs/reproduction.md: Psi6 of each run in every --every-th banked
+    window from the first, and in the last, with the S(k) peak of the last window."""
+    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
+    if not rows:
+        print(f"no banked windows for {args.series}")
+        return 0
+    runs = {}
+    for r in rows:
+        runs.setdefault(r["point"], {})[(float(r["t0"]), float(r["t1"]))] = r
+    spans = sorted({w for ws in runs.values() for w in ws})
+    shown = spans[::args.every]
+    if spans[-1] not in shown:
+        shown.append(spans[-1])
+    last = spans[-1]
+    print("| point | " + " | ".join(f"{a:g}-{b:g} s" for a, b in shown) + f" | S(k) peak, {last[0]:g}-{last[1]:g} s |")
+    print("|---|" + "---|" * (len(shown) + 1))
+    for point, ws in sorted(runs.items()):
+        cell = lambda w, k, f: f.format(float(ws[w][k])) if w in ws else "-"
+        print(f"| {point} | " + " | ".join(cell(w, "psi6", "{:.2f}") for w in shown) + f" | {cell(last, 'S_max', '{:.0f}')} |")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "status", "plot"))
+    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table"))
     ap.add_argument("--series", required=True)
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
+    ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:
         ap.error(f"--window {args.window} must be > 0")
-    return {"bank": bank, "restore": restore, "status": status, "plot": plot}[args.command](args)
+    if args.every < 1:
+        ap.error(f"--every {args.every} must be >= 1")
+    return {"bank": bank, "restore": restore, "status": status, "plot": plot, "table": table}[args.command](args)
 
 
 if __name__ == "__main__":
