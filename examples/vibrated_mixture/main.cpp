@@ -246,6 +246,10 @@ int main(int argc, char** argv) {
   const std::int64_t steps = stop_after > 0 ? std::min(stop_after, total_steps - first_step) : total_steps - first_step;
   int rc = 0;
   try {
+    if (c.threads > 1 && c.free_flight == "skip") {
+      sim->set_threads(1);
+      std::fprintf(stderr, "vibrated_mixture: the skip path runs on one thread (--threads %d applies to --free-flight step)\n", c.threads);
+    }
     if (c.threads > 1 && c.thread_probe_steps > 0 && c.free_flight == "step") { // copies of the run: the run itself does not move
       const auto choice = choose_threads(*sim, c.threads, c.thread_probe_steps);
       sim->set_threads(choice.threads);

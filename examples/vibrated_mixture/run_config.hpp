@@ -39,7 +39,7 @@ struct run_config {
   std::uint64_t seed = 1;
   std::string convention = "lammps-2021";
   int threads = 1;
-  std::string free_flight = "step"; ///< step: integrate every sphere; skip: sleep on free flights
+  std::string free_flight = "skip"; ///< skip: sleep on free flights (the default, docs/free-flight.md); step: integrate every sphere
   bool audit = false;               ///< with skip: check every sleeper at every step
   std::int64_t thread_probe_steps = 2000; ///< steps of the probe that decides whether the threads pay (0: trust --threads)
   std::int64_t spatial_order = -1;  ///< renumber the spheres in cell order every n-th list rebuild (0: never; -1: auto, resolved by resolve_spatial_order)
@@ -112,7 +112,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--seed", c.seed, "random seed");
   opt("--convention", c.convention, "physical | lammps-2021 | as-printed");
   opt("--threads", c.threads, "OpenMP threads (results are bit-identical for any count)");
-  opt("--free-flight", c.free_flight, "step: integrate every sphere every step; skip: spheres in free flight sleep on their exact parabola until a predicted contact (one thread; docs/free-flight.md)");
+  opt("--free-flight", c.free_flight, "skip: spheres in free flight sleep on their exact parabola until a predicted contact (one thread; docs/free-flight.md); step: integrate every sphere every step (threads, --spatial-order)");
   opt("--spatial-order", c.spatial_order, "renumber the spheres in cell order at set-up and every n-th neighbour-list rebuild, for memory locality and threads (0: never; -1: 10 on the step path, 0 with --free-flight skip; outputs keep the ids)");
   app.add_flag("--audit", c.audit, "with --free-flight skip: check at every step that no sleeper touches anything or leaves its skin");
   opt("--thread-probe-steps", c.thread_probe_steps, "with --threads > 1: steps of a probe on 1 and N threads; the run keeps N only if clearly faster (0: no probe)");

@@ -4,7 +4,8 @@
 # step was split into phases), for 1 and 2 threads. Chaotic dynamics amplify any difference in
 # the last bit of any sphere within a few thousand steps, so the 9-digit text outputs of
 # 30,000-step runs catch a change of rounding anywhere in the step. The runs keep the spheres
-# in their set-up order (--spatial-order 0): a renumbered run sums forces in another order.
+# in their set-up order (--spatial-order 0): a renumbered run sums forces in another order. They
+# are runs of the step path (--free-flight step), the path the checksums were recorded with.
 # Usage: reference_dumps.sh BUILD_DIR SOURCE_DIR [--record]
 set -u
 V="$1/examples/vibrated_mixture/vibrated_mixture"
@@ -19,7 +20,7 @@ declare -A scenes=(
   [dense_physical]="--phi-large 0.55 --phi-small 0.8 --convention physical --wall-motion lammps-wiggle --seed 4"
   [spread_separated]="--phi-large 0.4 --phi-small 0.8 --size-spread 0.1 --init separated --seed 2"
 )
-COMMON=(--L 0.02 --t-end 0.009 --t-sample 0 --sample-every 1000 --dump-every 5000 --checkpoint-every 100000000 --spatial-order 0)
+COMMON=(--L 0.02 --t-end 0.009 --t-sample 0 --sample-every 1000 --dump-every 5000 --checkpoint-every 100000000 --spatial-order 0 --free-flight step)
 : > "$T/now.txt"
 for name in demo dense_physical spread_separated; do
   for th in 1 2; do

@@ -157,10 +157,11 @@ check "cmp -s '$T/long/dump.lammpstrj' '$T/ext/dump.lammpstrj'" "a refused resum
 
 # 13. --threads 2 first probes one and two threads on copies of the run and keeps the faster
 #     (a team only if clearly faster); the run itself is the same whichever it keeps.
-"$V" --out "$T/th" "${SHORT[@]}" --threads 2 --thread-probe-steps 300 2>"$T/th.err"; rc=$?
+"$V" --out "$T/th" "${SHORT[@]}" --free-flight step --threads 2 --thread-probe-steps 300 2>"$T/th.err"; rc=$?
 check "[ $rc -eq 0 ] && grep -qE '2 threads: [0-9.e+]+ ns per particle-step against [0-9.e+]+ on one thread .* running on [12] thread' '$T/th.err'" \
   "no thread probe report (rc $rc): $(head -3 "$T/th.err")"
-check "cmp -s '$T/a/dump.lammpstrj' '$T/th/dump.lammpstrj' && cmp -s '$T/a/series.csv' '$T/th/series.csv'" "the probe changed the run"
+"$V" --out "$T/a1" "${SHORT[@]}" --free-flight step 2>/dev/null
+check "cmp -s '$T/a1/dump.lammpstrj' '$T/th/dump.lammpstrj' && cmp -s '$T/a1/series.csv' '$T/th/series.csv'" "the probe changed the run"
 check "$PY -c \"import json; s=json.load(open('$T/th/summary.json')); assert s['threads_requested'] == 2 and s['threads'] in (1, 2)\"" "summary does not record the thread choice"
 
 # 14. --free-flight skip with --audit: no sleeper ever touched anything; most sphere-steps slept;
@@ -233,8 +234,8 @@ refuse fresh_without_resume "fresh-outputs continues a run: it needs --resume" -
 #     each sphere within 1e-9 m of the same sphere in the unrenumbered run at steps 1000 and
 #     2000, before rounding differences grow), a paused and resumed renumbered run is bit-identical, and bad values are refused.
 EARLY=(--t-end 0.003 --t-sample 0.0003 --sample-every 1000 --checkpoint-every 3000)
-"$V" --out "$T/so0" "${EARLY[@]}" --spatial-order 0 2>/dev/null
-"$V" --out "$T/so" "${EARLY[@]}" --spatial-order 1 2>"$T/so.err"; rc=$?
+"$V" --out "$T/so0" "${EARLY[@]}" --free-flight step --spatial-order 0 2>/dev/null
+"$V" --out "$T/so" "${EARLY[@]}" --free-flight step --spatial-order 1 2>"$T/so.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/so0/initial.data' '$T/so/initial.data'" "renumbered run: rc $rc or initial.data differs: $(tail -1 "$T/so.err")"
 check "$PY - '$T/so0' '$T/so' <<'PYEOF'
 import json, sys
@@ -252,26 +253,27 @@ for a, s in zip(fa[:2], fs[:2]):
     assert max(abs(p - q) for ra, rs in zip(a, s) for p, q in zip(ra[3:6], rs[3:6])) < 1e-9
 assert json.load(open(sys.argv[2] + '/summary.json'))['renumberings'] > 1
 PYEOF" "renumbered dump does not list the same spheres by id"
-"$V" --out "$T/sop" "${EARLY[@]}" --spatial-order 1 --stop-after-steps 4444 2>/dev/null
+"$V" --out "$T/sop" "${EARLY[@]}" --free-flight step --spatial-order 1 --stop-after-steps 4444 2>/dev/null
 "$V" --resume "$T/sop" 2>/dev/null
 check "cmp -s '$T/so/dump.lammpstrj' '$T/sop/dump.lammpstrj' && cmp -s '$T/so/series.csv' '$T/sop/series.csv'" "resumed renumbered run differs"
 refuse neg_order 'spatial-order = -2 must be >= 0' --spatial-order -2
-check "$PY -c \"import json; assert json.load(open('$T/a/config.json'))['spatial_order'] == 10 and json.load(open('$T/a/summary.json'))['renumberings'] > 1 and json.load(open('$T/ff/config.json'))['spatial_order'] == 0\"" \
-  "the default spatial order is not 10 on the step path and 0 with skip"
+check "$PY -c \"import json; assert json.load(open('$T/th/config.json'))['spatial_order'] == 10 and json.load(open('$T/th/summary.json'))['renumberings'] > 1 and json.load(open('$T/a/config.json'))['spatial_order'] == 0 and json.load(open('$T/a/config.json'))['free_flight'] == 'skip'\"" \
+  "the default is not skip (spatial order 0), or the step path's default spatial order is not 10"
 # a run recorded before --spatial-order existed (no key in config.json) resumes unrenumbered
-"$V" --out "$T/old" "${EARLY[@]}" --spatial-order 0 --stop-after-steps 4444 2>/dev/null
+"$V" --out "$T/old" "${EARLY[@]}" --free-flight step --spatial-order 0 --stop-after-steps 4444 2>/dev/null
 $PY -c "import json; p='$T/old/config.json'; c=json.load(open(p)); del c['spatial_order']; json.dump(c, open(p, 'w'))"
 "$V" --resume "$T/old" 2>"$T/old.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/so0/dump.lammpstrj' '$T/old/dump.lammpstrj'" "a config.json without spatial_order did not resume as unrenumbered (rc $rc): $(tail -1 "$T/old.err")"
 refuse order_skip 'spatial-order = 2 needs --free-flight step' --spatial-order 2 --free-flight skip
+refuse order_default 'spatial-order = 2 needs --free-flight step' --spatial-order 2
 
 # 17. --free-flight may change on resume (the same physics on both paths): a renumbered step run
 #     paused at step 4444 and resumed with skip, and a skip run resumed with step, keep their
 #     frames before the switch byte for byte and stay within 1e-9 m of the path they left at
 #     the next two frames (556 and 1556 steps on); config.json and summary.json record the step
 #     of the switch, and the skip part keeps the ids of the renumbered run.
-"$V" --out "$T/ste" "${EARLY[@]}" 2>/dev/null
-"$V" --out "$T/sw1" "${EARLY[@]}" --stop-after-steps 4444 2>/dev/null
+"$V" --out "$T/ste" "${EARLY[@]}" --free-flight step 2>/dev/null
+"$V" --out "$T/sw1" "${EARLY[@]}" --free-flight step --stop-after-steps 4444 2>/dev/null
 "$V" --resume "$T/sw1" --free-flight skip 2>"$T/sw1.err"; rc=$?
 "$V" --out "$T/ffe" "${EARLY[@]}" --free-flight skip 2>/dev/null
 "$V" --out "$T/sw2" "${EARLY[@]}" --free-flight skip --stop-after-steps 4444 2>/dev/null

@@ -4,6 +4,7 @@
 # over the same window (scripts/reproduction.py).
 description: "ratio 3, physical convention (e = 0.70), L = 50 mm, Gamma = 25"
 defaults:
+  free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
   convention: physical
 points:
   - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.001, t_end: 3.0}

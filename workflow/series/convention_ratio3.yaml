@@ -5,6 +5,7 @@
 # Ordered cheapest first, so that a session that runs out of time has finished whole rows.
 description: "ratio 3, physical convention (e = 0.70), L = 50 mm, Gamma = 25, 5 s"
 defaults:
+  free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
   convention: physical
 points:
   - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001}

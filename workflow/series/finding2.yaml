@@ -1,7 +1,9 @@
 # Finding 2 to steady state (issue 12, item 1): hexagonal order of the large spheres at
 # phi_l = 0.55 with phi_s = 0.7 and 0.8, three seeds each (each seed its own placement of both
 # species), run until Psi6 levels off and for at least 100 s. Ratio 3, binary, L = 50 mm,
-# Gamma = 25, lammps-2021 (the convention of the ratio3 series), the step path.
+# Gamma = 25, lammps-2021 (the convention of the ratio3 series); the step path to 22 s, then the
+# skip path (the same physics, about 2.5x faster here; docs/free-flight.md), switched at the
+# banked checkpoint (config.json's free_flight_switches records the step).
 #
 # No session can run 100 s of six points (about 3 core-hours per point), so the runs go on from
 # session to session (docs/workflow.md, "Runs longer than a session"): each session restores the
@@ -13,11 +15,11 @@ description: "finding 2: phi_l = 0.55, phi_s 0.7 and 0.8, 3 seeds, to >= 100 s (
 defaults:
   phi_large: 0.55
   d_small: 0.001
-  t_end: 22
+  t_end: 34
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
-  free_flight: step
+  free_flight: skip
 points:
   - {name: pl0.55_ps0.7_s1, phi_small: 0.7, seed: 1}
   - {name: pl0.55_ps0.7_s2, phi_small: 0.7, seed: 2}

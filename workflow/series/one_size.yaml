@@ -10,6 +10,7 @@
 # (`snakemake -c2 all_one_size`; docs/reproduction.md, "The one-size control").
 description: "one size (3 mm only), phi_l 0.55-0.70, L = 50 mm, Gamma = 25, 10 s, at rest and kicked"
 defaults:
+  free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
   t_end: 10.0
   t_sample: 2.0
   sample_every: 250000   # 0.1 s at dt = 4e-7

@@ -4,6 +4,8 @@
 # Each row: phi_large, phi_small, d_small [m]; optional overrides of config.yaml's defaults
 # (L, omega, size_spread, init, t_end, t_sample, sample_every, dt, ...; see docs/workflow.md).
 description: "ratio 3, binary, random start, L = 50 mm, Gamma = 25"
+defaults:
+  free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
 points:
   # paper, phi_l = 0.2
   - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001}

@@ -7,6 +7,8 @@
 # Ratio 3, L = 50 mm, Gamma = 25, lammps-2021 as the ratio3 series; the program warns outside the
 # regime. Judged by scripts/regime_check.py (horizontal temperatures and displacements in time).
 description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 5 s"
+defaults:
+  free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
 points:
   - {phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 10.0}
   - {phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 10.0}
