@@ -104,8 +104,9 @@ int main(int argc, char** argv) {
       }
       if (m) by_time[c].add(db / da - 1);
     }
-    std::printf("replica %d (t = %.3f s): T_h small step %.6g skip %.6g (%+.3f%%), T_h large %+.2f%%, pair contacts %+.2f%%, T_z large %+.2f%%\n", r,
-                chain.time(), ma[0], mb[0], 100 * (mb[0] / ma[0] - 1), 100 * (mb[2] / ma[2] - 1), 100 * (mb[4] / ma[4] - 1), 100 * (mb[3] / ma[3] - 1));
+    std::printf("replica %d (t = %.3f s): T_h small step %.6g skip %.6g (%+.3f%%), T_h large %+.2f%%, pair contacts %+.2f%%, T_z large %+.2f%%, T_z small %+.3f%%\n", r,
+                chain.time(), ma[0], mb[0], 100 * (mb[0] / ma[0] - 1), 100 * (mb[2] / ma[2] - 1), 100 * (mb[4] / ma[4] - 1), 100 * (mb[3] / ma[3] - 1),
+                100 * (mb[1] / ma[1] - 1));
     std::fflush(stdout);
     if (spacing < 0) chain = step; // the next pair starts where this step run ended
     else chain.run(spacing);

@@ -13,7 +13,7 @@ import statistics
 import sys
 
 PATTERNS = {"T_h small": r"T_h small step \S+ skip \S+ \(([-+\d.]+)%\)", "T_h large": r"T_h large ([-+\d.]+)%",
-            "pair contacts": r"pair contacts ([-+\d.]+)%", "T_z large": r"T_z large ([-+\d.]+)%"}
+            "pair contacts": r"pair contacts ([-+\d.]+)%", "T_z large": r"T_z large ([-+\d.]+)%", "T_z small": r"T_z small ([-+\d.]+)%"}
 
 
 def lag1(v):
