@@ -10,7 +10,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     timeout -s INT 2h snakemake -c2 all_finding2 ...            # the runs go on from there
     python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
-    python3 scripts/long_runs.py plot --series finding2         # Psi6 and g(R) peak against time
+    python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6 and g(R) peak against time
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
@@ -374,7 +374,10 @@ def plot(args):
                 lo, hi = [v - e for v, e in zip(bv, be)], [v + e for v, e in zip(bv, be)]
                 axes[row][c].fill_between(bm, lo, hi, color="0.6", alpha=0.5, lw=0)
                 axes[row][c].plot(bm, bv, "k-", lw=1.8, label=f"mean of {len(seeds)} seeds +- seed error" if row == 0 else None)
-        axes[0][c].set_title(g)
+        for t in args.mark or []:
+            for row in (0, 1):
+                axes[row][c].axvline(t, color="k", ls=":", lw=1)
+        axes[0][c].set_title(g + (f" (dotted: {', '.join(f'{t:g}' for t in args.mark)} s)" if args.mark else ""))
         axes[0][c].set_ylabel("Psi6 (dashed: patch null p95)")
         axes[1][c].set_ylabel("contact peak of g(R)")
         axes[1][c].set_xlabel("t [s] (window centre)")
@@ -415,6 +418,7 @@ def main(argv=None):
     ap.add_argument("--series", required=True)
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
+    ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
     ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)

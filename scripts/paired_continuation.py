@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Does the skip path order the large spheres faster than the step path? Paired continuations:
+every banked state of a long series (scripts/long_runs.py) goes on for SPAN seconds once with
+--free-flight step and once with --free-flight skip, from the same checkpoint. Psi6 changes
+slowly (seconds), so the two continuations of one state share most of it although their
+trajectories part within milliseconds; the difference skip - step of Psi6 (and of the S(k) peak
+and the contact peak of g(R)) over the span, averaged over the states, measures a bias of the
+path with far less noise than independent seeds do (docs/free-flight.md, "Paired continuations").
+
+    /usr/bin/python3 scripts/paired_continuation.py --series finding2 --build BUILD [--span 1] [--work /tmp/paired]
+
+BUILD holds examples/vibrated_mixture/vibrated_mixture and examples/structure_analysis/structure_analysis.
+Runs that already finished in WORK are not run again (the script can be interrupted and rerun).
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import reproduction as rp  # noqa: E402
+
+
+def run(cmd, log):
+    with open(log, "w") as f:
+        r = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
+    if r.returncode != 0:
+        sys.exit(f"paired_continuation: {' '.join(cmd)} failed (exit {r.returncode}); see {log}")
+
+
+def analyse(folder, analyse_prog):
+    """Psi6, S(k) peak and g(R) contact peak over the frames of the continuation's dump."""
+    out = os.path.join(folder, "analysis")
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        dt = json.load(open(os.path.join(folder, "config.json")))["dt"]
+        run([analyse_prog, "--type", "1", "--dt", repr(dt), "--out", out, os.path.join(folder, "dump.lammpstrj")],
+            os.path.join(folder, "analysis.log"))
+    a = json.load(open(os.path.join(out, "summary.json")))
+    return {"psi6": a["psi6"]["mean"], "S_max": a["sk"]["peak"]["S"], "g_contact": rp.rdf_peaks(out)["g_contact"]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--series", required=True)
+    ap.add_argument("--build", required=True, help="build folder with the example programs")
+    ap.add_argument("--store", default=os.path.join(ROOT, "docs", "reproduction", "long"))
+    ap.add_argument("--span", type=float, default=1.0, help="seconds of each continuation")
+    ap.add_argument("--work", default="/tmp/paired_continuation")
+    args = ap.parse_args(argv)
+    if not args.span > 0:
+        ap.error(f"--span {args.span} must be > 0")
+    vib = os.path.join(args.build, "examples", "vibrated_mixture", "vibrated_mixture")
+    ana = os.path.join(args.build, "examples", "structure_analysis", "structure_analysis")
+    for prog in (vib, ana):
+        if not os.access(prog, os.X_OK):
+            ap.error(f"{prog} is not built")
+    rows = []
+    for mode in ("skip", "step"):
+        base = os.path.join(args.work, mode)
+        if not os.path.isdir(os.path.join(base, args.series)):
+            run([sys.executable, os.path.join(HERE, "long_runs.py"), "restore", "--series", args.series, "--store", args.store,
+                 "--runs", base], os.path.join(args.work, f"restore_{mode}.log"))
+    points = sorted(os.listdir(os.path.join(args.work, "skip", args.series)))
+    for p in points:
+        res = {}
+        for mode in ("skip", "step"):
+            d = os.path.join(args.work, mode, args.series, p)
+            if not os.path.exists(os.path.join(d, "summary.json")):
+                t0 = float(json.load(open(os.path.join(d, "summary.partial.json")))["time"]) if os.path.exists(
+                    os.path.join(d, "summary.partial.json")) else None
+                if t0 is None:
+                    sys.exit(f"paired_continuation: {d} has no summary.partial.json (not a restored bank)")
+                run([vib, "--resume", d, "--fresh-outputs", "--t-end", f"{t0 + args.span:g}", "--free-flight", mode],
+                    os.path.join(args.work, f"{mode}-{p}.log"))
+            res[mode] = analyse(d, ana)
+            res[mode]["t1"] = json.load(open(os.path.join(d, "summary.json")))["time"]
+        rows.append((p, res))
+    keys = ("psi6", "S_max", "g_contact")
+    print(f"{args.series}: {len(rows)} states, each continued {args.span:g} s on both paths")
+    print("| state | " + " | ".join(f"{k} step | {k} skip" for k in keys) + " |")
+    print("|---|" + "---|---|" * len(keys))
+    for p, r in rows:
+        print(f"| {p} | " + " | ".join(f"{r['step'][k]:.3f} | {r['skip'][k]:.3f}" for k in keys) + " |")
+    for k in keys:
+        d = [r["skip"][k] - r["step"][k] for _, r in rows if not (math.isnan(r["skip"][k]) or math.isnan(r["step"][k]))]
+        if len(d) < 2:
+            continue
+        m, e = statistics.fmean(d), statistics.stdev(d) / math.sqrt(len(d))
+        print(f"{k}: skip - step = {m:+.4f} +- {e:.4f} over {len(d)} pairs (z {m / e if e > 0 else float('nan'):+.2f})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
