@@ -287,10 +287,17 @@ def fifths(rows, parts=5):
     return out
 
 
-def status(args):
+def banked_windows(args):
+    """The banked windows of the series (saying so when there are none)."""
     rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
     if not rows:
         print(f"no banked windows for {args.series}")
+    return rows
+
+
+def status(args):
+    rows = banked_windows(args)
+    if not rows:
         return 0
     per = fifths(rows)
     fmt = lambda v: f"{v:15.3f}" if v is not None else f"{'-':>15s}"
@@ -350,9 +357,8 @@ def plot(args):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
+    rows = banked_windows(args)
     if not rows:
-        print(f"no banked windows for {args.series}")
         return 0
     groups = {}
     for r in rows:
@@ -392,9 +398,8 @@ def plot(args):
 def table(args):
     """The markdown table of docs/reproduction.md: Psi6 of each run in every --every-th banked
     window from the first, and in the last, with the S(k) peak of the last window."""
-    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
+    rows = banked_windows(args)
     if not rows:
-        print(f"no banked windows for {args.series}")
         return 0
     runs = {}
     for r in rows:
