@@ -8,14 +8,19 @@ and the contact peak of g(R)) over the span, averaged over the states, measures 
 path with far less noise than independent seeds do (docs/free-flight.md, "Paired continuations").
 
     /usr/bin/python3 scripts/paired_continuation.py --series finding2 --build BUILD [--span 1] [--work /tmp/paired]
+    /usr/bin/python3 scripts/paired_continuation.py --series finding2 --build BUILD --work /tmp/paired2 --chain-from /tmp/paired
 
 BUILD holds examples/vibrated_mixture/vibrated_mixture and examples/structure_analysis/structure_analysis.
-Runs that already finished in WORK are not run again (the script can be interrupted and rerun).
+Runs that already finished in WORK (continued.json) are not run again (the script can be interrupted
+and rerun). --chain-from starts a further round from the end states of an earlier round's step
+continuations, so the rounds follow one step trajectory per state.
 """
 import argparse
 import json
 import math
 import os
+import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -51,6 +56,8 @@ def main(argv=None):
     ap.add_argument("--store", default=os.path.join(ROOT, "docs", "reproduction", "long"))
     ap.add_argument("--span", type=float, default=1.0, help="seconds of each continuation")
     ap.add_argument("--work", default="/tmp/paired_continuation")
+    ap.add_argument("--only", default="", help="only the states whose names match this regular expression (to split the work over cores)")
+    ap.add_argument("--chain-from", help="a WORK folder of an earlier round: start from its step continuations' end states")
     args = ap.parse_args(argv)
     if not args.span > 0:
         ap.error(f"--span {args.span} must be > 0")
@@ -62,23 +69,35 @@ def main(argv=None):
     rows = []
     for mode in ("skip", "step"):
         base = os.path.join(args.work, mode)
-        if not os.path.isdir(os.path.join(base, args.series)):
+        if os.path.isdir(os.path.join(base, args.series)):
+            continue
+        if args.chain_from: # the step continuations of an earlier round are the new common states
+            src = os.path.join(args.chain_from, "step", args.series)
+            for p in sorted(os.listdir(src)):
+                d = os.path.join(base, args.series, p)
+                os.makedirs(d)
+                for f in ("checkpoint.bin", "config.json", "workflow_args.txt"):
+                    if os.path.exists(os.path.join(src, p, f)):
+                        shutil.copy2(os.path.join(src, p, f), d)
+                t = json.load(open(os.path.join(src, p, "continued.json")))["t1"]
+                json.dump({"t0": t}, open(os.path.join(d, "state.json"), "w"))
+        else:
             run([sys.executable, os.path.join(HERE, "long_runs.py"), "restore", "--series", args.series, "--store", args.store,
                  "--runs", base], os.path.join(args.work, f"restore_{mode}.log"))
-    points = sorted(os.listdir(os.path.join(args.work, "skip", args.series)))
+            for p in os.listdir(os.path.join(base, args.series)):
+                t = json.load(open(os.path.join(base, args.series, p, "summary.partial.json")))["time"]
+                json.dump({"t0": t}, open(os.path.join(base, args.series, p, "state.json"), "w"))
+    points = sorted(p for p in os.listdir(os.path.join(args.work, "skip", args.series)) if re.search(args.only, p))
     for p in points:
         res = {}
         for mode in ("skip", "step"):
             d = os.path.join(args.work, mode, args.series, p)
-            if not os.path.exists(os.path.join(d, "summary.json")):
-                t0 = float(json.load(open(os.path.join(d, "summary.partial.json")))["time"]) if os.path.exists(
-                    os.path.join(d, "summary.partial.json")) else None
-                if t0 is None:
-                    sys.exit(f"paired_continuation: {d} has no summary.partial.json (not a restored bank)")
+            if not os.path.exists(os.path.join(d, "continued.json")):
+                t0 = float(json.load(open(os.path.join(d, "state.json")))["t0"])
                 run([vib, "--resume", d, "--fresh-outputs", "--t-end", f"{t0 + args.span:g}", "--free-flight", mode],
                     os.path.join(args.work, f"{mode}-{p}.log"))
+                json.dump({"t0": t0, "t1": json.load(open(os.path.join(d, "summary.json")))["time"]}, open(os.path.join(d, "continued.json"), "w"))
             res[mode] = analyse(d, ana)
-            res[mode]["t1"] = json.load(open(os.path.join(d, "summary.json")))["time"]
         rows.append((p, res))
     keys = ("psi6", "S_max", "g_contact")
     print(f"{args.series}: {len(rows)} states, each continued {args.span:g} s on both paths")
