@@ -66,10 +66,14 @@ PYEOF
 check "same_physics '$T/a/summary.json' '$T/r/summary.json'" "resumed summary differs"
 
 # 5. SIGINT writes a checkpoint; resuming completes the identical run.
-"$V" --out "$T/s" --t-end 0.08 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null &
-pid=$!; sleep 1.5; kill -INT $pid; wait $pid; rc=$?
+#    The signal comes once the run has written a few samples (not after a fixed sleep: the
+#    default skip path runs this scene several times faster than the step path).
+"$V" --out "$T/s" --t-end 0.3 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null &
+pid=$!
+for _ in $(seq 400); do [ -f "$T/s/series.csv" ] && [ "$(wc -l < "$T/s/series.csv")" -gt 5 ] && break; sleep 0.02; done
+kill -INT $pid; wait $pid; rc=$?
 check "[ $rc -eq 130 ] && [ -s '$T/s/checkpoint.bin' ]" "SIGINT did not checkpoint (rc $rc)"
-"$V" --out "$T/s2" --t-end 0.08 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null
+"$V" --out "$T/s2" --t-end 0.3 --t-sample 0.002 --sample-every 1000 --checkpoint-every 100000000 2>/dev/null
 "$V" --resume "$T/s" 2>/dev/null
 check "cmp -s '$T/s/dump.lammpstrj' '$T/s2/dump.lammpstrj'" "resume after SIGINT differs"
 
