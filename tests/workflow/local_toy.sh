@@ -94,7 +94,8 @@ check "[ $rc -eq 0 ] && grep -q 'other options; starting afresh' '$T/a/runs/toy2
 
 # 5. Interruptions. Longer toy points (0.05 s, a checkpoint every 2000 steps), interrupted while
 #    both run, then the same command again: each point resumes and ends identical to a run by hand.
-export SM_EXTRA="profiles={toy: {overrides: {t_end: 0.05, t_sample: 0.01, sample_every: 5000}}}"
+#    (The step path: the default skip path can finish a toy point before the signal arrives.)
+export SM_EXTRA="profiles={toy: {overrides: {t_end: 0.05, t_sample: 0.01, sample_every: 5000, free_flight: step}}}"
 # interrupt WORKDIR SIGNAL: start the sweep in its own process group, send SIGNAL to the whole
 # group (what Ctrl-C in a terminal, or the loss of the machine, does) once both points have
 # written a checkpoint, and wait for it to end.
