@@ -11,12 +11,11 @@ path with far less noise than independent seeds do (docs/free-flight.md, "Paired
     /usr/bin/python3 scripts/paired_continuation.py --series finding2 --build BUILD --work /tmp/paired2 --chain-from /tmp/paired
 
 BUILD holds examples/vibrated_mixture/vibrated_mixture and examples/structure_analysis/structure_analysis.
-Runs that already finished in WORK (continued.json) are not run again (the script can be interrupted
+Runs that already finished in WORK (their summary.json) are not run again (the script can be interrupted
 and rerun). --chain-from starts a further round from the end states of an earlier round's step
 continuations, so the rounds follow one step trajectory per state.
 """
 import argparse
-import json
 import math
 import os
 import re
@@ -28,6 +27,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
+import long_runs as lr  # noqa: E402
 import reproduction as rp  # noqa: E402
 
 
@@ -38,14 +38,22 @@ def run(cmd, log):
         sys.exit(f"paired_continuation: {' '.join(cmd)} failed (exit {r.returncode}); see {log}")
 
 
+def span_of(folder):
+    """(t0, t1) of a continuation in folder: a continued run (summary.json) started its fresh
+    outputs at t0 and its checkpoint is at t1; a state not yet continued has t1 = None."""
+    rs = lr.run_state(folder)
+    if rs is None:
+        sys.exit(f"paired_continuation: {folder} holds no checkpoint.bin and config.json")
+    if os.path.exists(os.path.join(folder, "summary.json")):
+        return rs.outputs_from, rs.time
+    return rs.time, None
+
+
 def analyse(folder, analyse_prog):
     """Psi6, S(k) peak and g(R) contact peak over the frames of the continuation's dump."""
-    out = os.path.join(folder, "analysis")
-    if not os.path.exists(os.path.join(out, "summary.json")):
-        dt = json.load(open(os.path.join(folder, "config.json")))["dt"]
-        run([analyse_prog, "--type", "1", "--dt", repr(dt), "--out", out, os.path.join(folder, "dump.lammpstrj")],
-            os.path.join(folder, "analysis.log"))
-    a = json.load(open(os.path.join(out, "summary.json")))
+    t0, t1 = span_of(folder)
+    out = rp.window_analysis(folder, analyse_prog, lr.run_state(folder).dt, t0, t1, last=True)
+    a = rp.load_json(os.path.join(out, "summary.json"))
     return {"psi6": a["psi6"]["mean"], "S_max": a["sk"]["peak"]["S"], "g_contact": rp.rdf_peaks(out)["g_contact"]}
 
 
@@ -76,27 +84,20 @@ def main(argv=None):
             for p in sorted(os.listdir(src)):
                 d = os.path.join(base, args.series, p)
                 os.makedirs(d)
-                for f in ("checkpoint.bin", "config.json", "workflow_args.txt"):
-                    if os.path.exists(os.path.join(src, p, f)):
-                        shutil.copy2(os.path.join(src, p, f), d)
-                t = json.load(open(os.path.join(src, p, "continued.json")))["t1"]
-                json.dump({"t0": t}, open(os.path.join(d, "state.json"), "w"))
+                for f in ("checkpoint.bin", "config.json"):
+                    shutil.copy2(os.path.join(src, p, f), d)
         else:
             run([sys.executable, os.path.join(HERE, "long_runs.py"), "restore", "--series", args.series, "--store", args.store,
                  "--runs", base], os.path.join(args.work, f"restore_{mode}.log"))
-            for p in os.listdir(os.path.join(base, args.series)):
-                t = json.load(open(os.path.join(base, args.series, p, "summary.partial.json")))["time"]
-                json.dump({"t0": t}, open(os.path.join(base, args.series, p, "state.json"), "w"))
     points = sorted(p for p in os.listdir(os.path.join(args.work, "skip", args.series)) if re.search(args.only, p))
     for p in points:
         res = {}
         for mode in ("skip", "step"):
             d = os.path.join(args.work, mode, args.series, p)
-            if not os.path.exists(os.path.join(d, "continued.json")):
-                t0 = float(json.load(open(os.path.join(d, "state.json")))["t0"])
+            t0, t1 = span_of(d)
+            if t1 is None:
                 run([vib, "--resume", d, "--fresh-outputs", "--t-end", f"{t0 + args.span:g}", "--free-flight", mode],
                     os.path.join(args.work, f"{mode}-{p}.log"))
-                json.dump({"t0": t0, "t1": json.load(open(os.path.join(d, "summary.json")))["time"]}, open(os.path.join(d, "continued.json"), "w"))
             res[mode] = analyse(d, ana)
         rows.append((p, res))
     keys = ("psi6", "S_max", "g_contact")

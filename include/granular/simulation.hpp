@@ -242,10 +242,11 @@ public:
       turn_.assign(ff_.size(), -1);
       clearance_.assign(ff_.size(), {});
       if (!s_.skip_free_flight) leave_free_flight();
-    } else {
-      // A state of the step path continued with skipping: the first run() starts the skip
-      // path from it (everyone awake, the touching pairs' histories taken from the list), as
-      // it does for a new scene.
+    }
+    // A state of the step path continued with skipping: the first run() starts the skip path
+    // from it (everyone awake, the touching pairs' histories taken from the list), as it does
+    // for a new scene. On the step path the skip state is not kept.
+    if (!skipping || !s_.skip_free_flight) {
       ff_ = free_flight_schedule{};
       rows_ = local_verlet_rows<history_type>{};
     }
@@ -483,29 +484,21 @@ private:
       wrap_positions();
       list_.rebuild(team<false>{}, p_, boundary_);
       const auto& l = list_.pairs();
+      for (index_t k = 0; k < static_cast<index_t>(l.pairs()); ++k)
+        list_.forget(k); // the list's own histories are those of the skip path's start
       for (std::size_t i = 0; i < n; ++i)
-        for (index_t k = l.begin(i); k < l.end(i); ++k) {
-          list_.forget(k); // the list's own histories are those of the skip path's start
-          const auto id = rows_.find(static_cast<index_t>(i), l.partner[k]);
-          if (id < 0 || !rows_.touching(static_cast<index_t>(id))) continue;
-          list_.history(k) = rows_.history(static_cast<index_t>(id));
+        for (const auto& e : rows_.row(i)) {
+          if (!rows_.touching(e.pair) || e.partner < static_cast<index_t>(i)) continue; // each pair once, from its first sphere
+          index_t k = l.begin(i);
+          while (k < l.end(i) && l.partner[k] != e.partner) ++k;
+          if (k == l.end(i)) // cannot happen: the rows' skin is the list's
+            throw std::logic_error("simulation: a touching pair of the skip path is out of the list's range");
+          list_.history(k) = rows_.history(e.pair);
           list_.mark_touching(k);
         }
-      for (std::size_t i = 0; i < n; ++i) // a touching pair out of the list's range cannot exist: the rows' skin is the list's
-        for (const auto& e : rows_.row(i))
-          if (rows_.touching(e.pair) && static_cast<index_t>(i) < e.partner && !list_has(static_cast<index_t>(i), e.partner))
-            throw std::logic_error("simulation: a touching pair of the skip path is out of the list's range");
-      ff_ = free_flight_schedule{};
-      rows_ = local_verlet_rows<history_type>{};
     } else {
       throw invalid_parameter("checkpoint was written with free-flight skipping, which this scene cannot do");
     }
-  }
-  bool list_has(index_t i, index_t j) const {
-    const auto& l = list_.pairs();
-    for (index_t k = l.begin(static_cast<std::size_t>(i)); k < l.end(static_cast<std::size_t>(i)); ++k)
-      if (l.partner[k] == j) return true;
-    return false;
   }
 
   particles_type p_;

@@ -26,18 +26,18 @@ want="$(printf '%s\n' "$@")"
 # the options without --t-end and --free-flight: a run that matches them but stopped short of (or
 # at) another t_end is extended, not restarted (vibrated_mixture --resume DIR --t-end T
 # [--free-flight MODE])
-without_t_end() { awk 'skip { skip = 0; next } $0 == "--t-end" || $0 == "--free-flight" { skip = 1; next } { print }'; }
-t_end=()
+without_resumable() { awk 'skip { skip = 0; next } $0 == "--t-end" || $0 == "--free-flight" { skip = 1; next } { print }'; }
+resumable=()
 for ((i = 1; i < $#; i++)); do
   j=$((i + 1))
-  [[ "${!i}" == "--t-end" || "${!i}" == "--free-flight" ]] && t_end+=("${!i}" "${!j}")
+  [[ "${!i}" == "--t-end" || "${!i}" == "--free-flight" ]] && resumable+=("${!i}" "${!j}")
 done
 echo "run_point: $(date -u +%FT%TZ) on $(hostname)${SLURM_JOB_ID:+ in Slurm job $SLURM_JOB_ID}: $dir"
-if [[ -s "$dir/checkpoint.bin" && -f "$stamp" && "$(without_t_end < "$stamp")" == "$(printf '%s\n' "$want" | without_t_end)" ]]; then
+if [[ -s "$dir/checkpoint.bin" && -f "$stamp" && "$(without_resumable < "$stamp")" == "$(printf '%s\n' "$want" | without_resumable)" ]]; then
   # a run restored from its bank (scripts/long_runs.py restore) has no outputs: they start afresh
   fresh=(); [[ -e "$dir/series.csv" ]] || fresh=(--fresh-outputs)
-  echo "run_point: resuming from $dir/checkpoint.bin ${t_end[*]} ${fresh[*]}"
-  "$prog" --resume "$dir" --threads "$threads" "${t_end[@]}" "${fresh[@]}"
+  echo "run_point: resuming from $dir/checkpoint.bin ${resumable[*]} ${fresh[*]}"
+  "$prog" --resume "$dir" --threads "$threads" "${resumable[@]}" "${fresh[@]}"
   printf '%s\n' "$@" > "$stamp"
 else
   if [[ -e "$dir/checkpoint.bin" ]]; then
