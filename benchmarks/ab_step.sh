@@ -5,17 +5,20 @@
 # builds are bit-identical, so the states are the same), and the ratio B/A of the medians.
 #   benchmarks/ab_step.sh BUILD_A BUILD_B [STEPS] [REPEATS] [THREADS]
 # Scene: L = 50 mm, (phi_l, phi_s) = (0.2, 1.0) (71 + 3183 spheres), dt = 3e-7 s, lammps-2021,
-# shaken for 0.02 s before timing. Run it on an idle machine.
+# shaken for 0.02 s before timing; the program's default path (skip). AB_SCENE adds options to
+# the scene, e.g. AB_SCENE="--phi-large 0.55 --phi-small 0.8" or "--free-flight step".
+# Run it on an idle machine.
 set -euo pipefail
 A=$1 B=$2 STEPS=${3:-30000} REPEATS=${4:-5} THREADS=${5:-1}
+read -r -a SCENE <<< "${AB_SCENE:-}"
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 PY=/usr/bin/python3
 for b in A B; do
   bin="${!b}/examples/vibrated_mixture/vibrated_mixture"
   "$bin" --out "$W/warm$b" --L 0.05 --t-end 1 --t-sample 0.999 --sample-every 1000000 --checkpoint-every 100000000 \
-    --threads "$THREADS" --stop-after-steps 66667 2>/dev/null
+    --threads "$THREADS" --stop-after-steps 66667 "${SCENE[@]}" 2>/dev/null
 done
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $(date -u +%F); threads $THREADS; $STEPS steps x $REPEATS"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $(date -u +%F); threads $THREADS; $STEPS steps x $REPEATS; scene: ${AB_SCENE:-(0.2, 1.0)}"
 for r in $(seq "$REPEATS"); do
   for b in A B; do
     bin="${!b}/examples/vibrated_mixture/vibrated_mixture"

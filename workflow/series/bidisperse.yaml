@@ -1,6 +1,10 @@
 # Bidisperse: diameters uniform in d_l(1 +- 0.1) and d_s(1 +- 0.1), d_l = 3 mm, d_s = 1 mm,
 # random start, Gamma = 25, L = 50 mm. The paper's bidisperse state points (its bidisperse S(k) figure).
 description: "ratio 3, bidisperse +-10%, random start, L = 50 mm, Gamma = 25"
+# dt: auto, the largest step whose pair and wall impacts stay within 1% of the dt -> 0 limit for
+# the shortest contact (the 0.9 mm spheres of the spread; docs/accuracy.md); 4e-7 s is that step for 1 mm spheres only.
+defaults:
+  dt: auto
 points:
   - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random}
   - {phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: random}

@@ -1,6 +1,10 @@
 # Bidisperse +-10% (as bidisperse.yaml) started from separated large and small regions,
 # Gamma = 25, L = 50 mm. The paper's separated-start state points (its separated-start figures).
 description: "ratio 3, bidisperse +-10%, separated start, L = 50 mm, Gamma = 25"
+# dt: auto, the largest step whose pair and wall impacts stay within 1% of the dt -> 0 limit for
+# the shortest contact (the 0.9 mm spheres of the spread; docs/accuracy.md); 4e-7 s is that step for 1 mm spheres only.
+defaults:
+  dt: auto
 points:
   - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated}
   - {phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: separated}

@@ -1,6 +1,10 @@
 # Size ratio 4 (d_l = 3 mm, d_s = 0.75 mm), binary, random start, Gamma = 25, L = 50 mm.
 # The paper's ratio-4 sweep (docs/model.md section 1).
 description: "ratio 4, binary, random start, L = 50 mm, Gamma = 25"
+# dt: auto, the largest step whose pair and wall impacts stay within 1% of the dt -> 0 limit for
+# the shortest contact (0.75 mm spheres: --dt auto gives 3.10e-7 s; docs/accuracy.md); 4e-7 s is that step for 1 mm spheres only.
+defaults:
+  dt: auto
 points:
   - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.00075}
   - {phi_large: 0.2,  phi_small: 1.2, d_small: 0.00075}

@@ -66,7 +66,7 @@ public:
     flight_.assign(n, free_flight{});
     wall_due_.assign(n, 0);
     retry_.assign(n, 0);
-    for (auto& b : wheel_) b.clear();
+    clear_wheel();
   }
   bool awake(std::size_t i) const { return awake_[i] != 0; }
   /// The awake spheres, in the order they woke (grows while a pass wakes sleepers).
@@ -106,7 +106,7 @@ public:
   /// already passed is due at once.
   void schedule(std::int64_t step, wake_reason why, index_t i) {
     step = std::max(step, next_);
-    wheel_[static_cast<std::size_t>(step) & (wheel_size - 1)].push_back({step, why, i, sleeps_[i]});
+    push({step, why, i, sleeps_[i]});
   }
   /// Fires the events of `step` (the steps are fired in order, one call each): calls due(i,
   /// reason) for each live one, ordered by (kind, sphere). due may schedule more events at
@@ -114,11 +114,16 @@ public:
   template <class F>
   std::uint64_t fire_due(std::int64_t step, F&& due) {
     next_ = step;
-    auto& bucket = wheel_[static_cast<std::size_t>(step) & (wheel_size - 1)];
+    if (window_of(step) != window_) open_window(window_of(step));
+    auto& bucket = fine_[fine_of(step)];
     std::uint64_t fired = 0;
     while (!bucket.empty()) {
       round_.clear();
-      std::swap(round_, bucket);
+      // A stale event stays stale within the step (a sphere falls asleep only in the sleep
+      // phase), so it is dropped before the sort.
+      for (const wake_event& e : bucket)
+        if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) round_.push_back(e);
+      bucket.clear();
       std::sort(round_.begin(), round_.end());
       for (const wake_event& e : round_)
         if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) {
@@ -134,7 +139,8 @@ public:
   void save(Archive& a) const {
     a.put(awake_); a.put(awake_list_); a.put(place_); a.put(quiet_); a.put(sleeps_); a.put(flight_); a.put(wall_due_); a.put(retry_); a.put(next_);
     std::vector<wake_event> pending;
-    for (const auto& b : wheel_) pending.insert(pending.end(), b.begin(), b.end());
+    for (const auto& b : fine_) pending.insert(pending.end(), b.begin(), b.end());
+    for (const auto& b : coarse_) pending.insert(pending.end(), b.begin(), b.end());
     a.put(pending);
     a.put(counters);
   }
@@ -143,8 +149,8 @@ public:
     a.get(awake_); a.get(awake_list_); a.get(place_); a.get(quiet_); a.get(sleeps_); a.get(flight_); a.get(wall_due_); a.get(retry_); a.get(next_);
     std::vector<wake_event> pending;
     a.get(pending);
-    for (auto& b : wheel_) b.clear();
-    for (const auto& e : pending) wheel_[static_cast<std::size_t>(e.step) & (wheel_size - 1)].push_back(e);
+    clear_wheel();
+    for (const auto& e : pending) push(e);
     a.get(counters);
   }
 
@@ -156,9 +162,37 @@ private:
   std::vector<std::uint32_t> quiet_, sleeps_;
   std::vector<free_flight> flight_;
   std::vector<std::int64_t> wall_due_, retry_;
-  /// Events by step, modulo the wheel (a calendar queue; Brown, Commun. ACM 31, 1220 (1988)):
-  /// pushing is O(1), each step takes its own bucket.
-  std::vector<std::vector<wake_event>> wheel_ = std::vector<std::vector<wake_event>>(wheel_size);
+  /// Events by step on a hierarchical timing wheel (Varghese & Lauck, SOSP 1987; a calendar
+  /// queue, Brown, Commun. ACM 31, 1220 (1988)): the steps of the current window of
+  /// `window_steps` have one fine bucket each; later events wait in the coarse bucket of
+  /// their window and move to the fine buckets when it opens. Every push appends to one of
+  /// 512 vectors, whose ends stay in cache, and each bucket is read in order; a wheel of
+  /// 65,536 separate per-step buckets (or lists) missed the cache on nearly every event
+  /// (9-13% of the skip path at (0.55, 0.8)).
+  static constexpr std::int64_t window_steps = 256, windows = wheel_size / window_steps;
+  static std::int64_t window_of(std::int64_t step) { return step / window_steps; }
+  static std::size_t fine_of(std::int64_t step) { return static_cast<std::size_t>(step % window_steps); }
+  void clear_wheel() {
+    for (auto& b : fine_) b.clear();
+    for (auto& b : coarse_) b.clear();
+    window_ = -1;
+  }
+  void push(const wake_event& e) {
+    const std::int64_t w = window_of(e.step);
+    if (w == window_) fine_[fine_of(e.step)].push_back(e);
+    else coarse_[static_cast<std::size_t>(w % windows)].push_back(e);
+  }
+  /// The steps of window w come up: its coarse bucket is spread over the fine buckets.
+  void open_window(std::int64_t w) {
+    window_ = w;
+    auto& from = coarse_[static_cast<std::size_t>(w % windows)];
+    for (const wake_event& e : from) fine_[fine_of(e.step)].push_back(e);
+    from.clear();
+  }
+
+  std::vector<std::vector<wake_event>> fine_ = std::vector<std::vector<wake_event>>(window_steps);
+  std::vector<std::vector<wake_event>> coarse_ = std::vector<std::vector<wake_event>>(windows);
+  std::int64_t window_ = -1; ///< the window whose steps the fine buckets hold (-1: none yet)
   std::vector<wake_event> round_;
   std::int64_t next_ = 0; ///< the step whose events fire next
 };

@@ -103,6 +103,8 @@ public:
     if (c != cell_of_[i]) {
       erase(i);
       insert(i, c);
+    } else {
+      grids_[class_of_[i]].cells[c][slot_[i]].reference = x;
     }
     auto& row = rows_[i];
     std::size_t kept = 0;
@@ -128,7 +130,13 @@ public:
     a.put(std::uint64_t{grids_.size()});
     for (const auto& g : grids_) {
       a.put(g.axes); a.put(g.radius);
-      put_nested(a, g.cells);
+      a.put(std::uint64_t{g.cells.size()}); // the spheres of each cell (the references are ref_)
+      std::vector<index_t> spheres;
+      for (const auto& cell : g.cells) {
+        spheres.clear();
+        for (const cell_entry& e : cell) spheres.push_back(e.sphere);
+        a.put(spheres);
+      }
     }
   }
   template <class Archive>
@@ -141,12 +149,16 @@ public:
     grids_.assign(grids, {});
     for (auto& g : grids_) {
       a.get(g.axes); a.get(g.radius);
-      get_nested(a, g.cells);
+      std::vector<std::vector<index_t>> spheres;
+      get_nested(a, spheres);
+      g.cells.assign(spheres.size(), {});
+      for (std::size_t c = 0; c < spheres.size(); ++c)
+        for (const index_t j : spheres[c]) g.cells[c].push_back({ref_[j], j});
     }
     slot_.assign(ref_.size(), 0);
     for (const auto& g : grids_)
       for (const auto& cell : g.cells)
-        for (std::size_t m = 0; m < cell.size(); ++m) slot_[cell[m]] = static_cast<index_t>(m);
+        for (std::size_t m = 0; m < cell.size(); ++m) slot_[cell[m].sphere] = static_cast<index_t>(m);
   }
 
   std::size_t memory_bytes() const {
@@ -156,7 +168,7 @@ public:
                     hist_.capacity() * sizeof(History) + class_of_.capacity();
     for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
     for (const auto& g : grids_)
-      for (const auto& c : g.cells) b += c.capacity() * sizeof(index_t) + sizeof(c);
+      for (const auto& c : g.cells) b += c.capacity() * sizeof(cell_entry) + sizeof(c);
     return b;
   }
 
@@ -184,11 +196,17 @@ private:
       return k;
     }
   };
+  /// A sphere in a cell, with a copy of its reference: a query reads the cell in order
+  /// instead of each candidate's reference elsewhere (a cache miss per candidate).
+  struct cell_entry {
+    vec3 reference;
+    index_t sphere;
+  };
   /// The references of one size class binned in cells at least 2 R + skin wide.
   struct grid {
     std::array<grid_axis, 3> axes{};
     real radius = 0; ///< the class's largest radius
-    std::vector<std::vector<index_t>> cells;
+    std::vector<std::vector<cell_entry>> cells;
     std::size_t flat(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
       return (static_cast<std::size_t>(cz) * axes[1].count + cy) * axes[0].count + cx;
     }
@@ -244,8 +262,9 @@ private:
   template <class Particles, class Boundary, class Wanted, class OnNew>
   void add_partners(const Particles& p, const Boundary& b, index_t i, Wanted&& wanted, OnNew&& on_new) {
     const vec3& x = ref_[i];
+    const real ri = p.radius[i];
     for (const grid& g : grids_) {
-      const real range = p.radius[i] + g.radius + skin_;
+      const real range = ri + g.radius + skin_, range2 = range * range;
       std::array<std::array<std::int32_t, 9>, 3> c{};
       std::array<std::size_t, 3> m{};
       for (std::size_t a = 0; a < 3; ++a) {
@@ -255,8 +274,16 @@ private:
       for (std::size_t az = 0; az < m[2]; ++az)
         for (std::size_t ay = 0; ay < m[1]; ++ay)
           for (std::size_t ax = 0; ax < m[0]; ++ax)
-            for (index_t j : g.cells[g.flat(c[0][ax], c[1][ay], c[2][az])])
-              if (j != i && in_range(p, b, i, j) && wanted(j)) on_new(add_pair(i, j), j);
+            for (const cell_entry& e : g.cells[g.flat(c[0][ax], c[1][ay], c[2][az])]) {
+              if (e.sphere == i) continue;
+              vec3 d = x - e.reference;
+              b.minimum_image(d);
+              const real d2 = d.squaredNorm();
+              if (!(d2 < range2)) continue; // out of range of the class's largest radius
+              const index_t j = e.sphere;
+              const real s = ri + p.radius[j] + skin_; // as in_range
+              if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
+            }
     }
   }
 
@@ -284,13 +311,13 @@ private:
     auto& cell = grids_[class_of_[i]].cells[c];
     cell_of_[i] = static_cast<index_t>(c);
     slot_[i] = static_cast<index_t>(cell.size());
-    cell.push_back(i);
+    cell.push_back({ref_[i], i});
   }
   void erase(index_t i) {
     auto& cell = grids_[class_of_[i]].cells[cell_of_[i]];
-    const index_t last = cell.back();
+    const cell_entry last = cell.back();
     cell[slot_[i]] = last;
-    slot_[last] = slot_[i];
+    slot_[last.sphere] = slot_[i];
     cell.pop_back();
   }
 
