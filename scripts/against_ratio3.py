@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Series against the binary ratio-3 points: the same (phi_l, phi_s), the same 5 s protocol
+(analysis over the last 2 s), read from the ratio3 rows of docs/reproduction/results.csv.
+
+The paper's checks of items 4 of issue 12: bidisperse spheres (+-10%, series bidisperse) and the
+separated start (series bidisperse_separated) should reach the states of the binary mixture. For
+each point finished in any of --series, writes one row per point with each series' observables
+to <out>/<name>.csv, plots the contact peak of g(R), the large-large contacts and Psi6 (with its
+patch null) against phi_s to <out>/<name>.png, and prints a markdown table.
+
+    python3 scripts/against_ratio3.py [--runs runs/sweep] [--analyse BIN] [--out docs/reproduction]
+                                      [--series bidisperse bidisperse_separated] [--name bidisperse]
+"""
+import argparse
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import convention_compare as cc  # noqa: E402
+import reproduction as rp  # noqa: E402
+
+KEYS = ["g_contact", "g_outer", "R_outer", "ll_contacts", "psi6", "psi6_err", "psi6_null_p95", "psi6_local", "S_max",
+        "T_h_large", "T_z_large"]
+
+
+def key_of(phi_l, phi_s):
+    return (round(float(phi_l), 6), round(float(phi_s), 6))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    rp.add_run_arguments(ap)
+    ap.add_argument("--out", default="docs/reproduction")
+    ap.add_argument("--series", nargs="+", default=["bidisperse", "bidisperse_separated"])
+    ap.add_argument("--name", default="bidisperse", help="base name of the csv and png written to --out")
+    args = ap.parse_args(argv)
+    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(os.path.join(args.out, "results.csv")).values()}
+    rows = {}
+    for series in args.series:
+        for folder in rp.points_of(args.runs, series):
+            if not os.path.exists(os.path.join(folder, "analysis", "summary.json")):
+                continue
+            rec = rp.point_record(series, folder, args.analyse)
+            k = key_of(rec["phi_l"], rec["phi_s"])
+            row = rows.setdefault(k, {"phi_l": k[0], "phi_s": k[1]})
+            base = ref.get(k)
+            for key in KEYS:
+                row[f"{key}_ratio3"] = float(base[key]) if base and key in base and base[key] != "" else math.nan
+                row[f"{key}_{series}"] = rec[key]
+            row[f"core_hours_{series}"] = rec["wall_seconds"] / 3600
+            row[f"N_{series}"] = rec["N_l"] + rec["N_s"]
+            row[f"dt_{series}"] = rec["dt"]
+    rows = [rows[k] for k in sorted(rows)]
+    cols = sorted({c for r in rows for c in r}, key=lambda c: (c not in ("phi_l", "phi_s"), c))
+    rp.write_csv(os.path.join(args.out, f"{args.name}.csv"), [{c: r.get(c, math.nan) for c in cols} for r in rows])
+    names = ["ratio3"] + args.series
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for ax, key, label in zip(axes, ["g_contact", "ll_contacts", "psi6"],
+                              ["contact peak of g(R)", "large-large contacts per large sphere", "global Psi6"]):
+        for phi_l, marker in ((0.2, "o"), (0.55, "s")):
+            sel = [r for r in rows if abs(r["phi_l"] - phi_l) < 1e-9]
+            for name, style in zip(names, ("-", "--", ":", "-.")):
+                pts = [(r["phi_s"], r.get(f"{key}_{name}", math.nan)) for r in sel]
+                pts = [p for p in pts if not math.isnan(p[1])]
+                if pts:
+                    ax.plot(*zip(*pts), style, marker=marker, label=f"phi_l = {phi_l}, {name}")
+            if key == "psi6":
+                pts = [(r["phi_s"], r.get(f"psi6_null_p95_{args.series[0]}", math.nan)) for r in sel]
+                pts = [p for p in pts if not math.isnan(p[1])]
+                if pts:
+                    ax.plot(*zip(*pts), color="grey", lw=0.8, marker=marker, ms=3, label=f"phi_l = {phi_l}, patch null p95")
+        ax.set_xlabel("phi_s")
+        ax.set_title(label)
+    axes[0].legend(fontsize=6)
+    rp.save(fig, os.path.join(args.out, f"{args.name}.png"))
+
+    def cell(r, key, fmt="{:.3g}"):
+        return " / ".join("-" if math.isnan(r.get(f"{key}_{n}", math.nan)) else fmt.format(r[f"{key}_{n}"]) for n in names)
+
+    print(f"values: {' / '.join(names)}")
+    print("| point | contact peak | outer peak (R/d_l) | l-l contacts | Psi6 | Psi6 null p95 | S_max | core-h |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        ch = " / ".join(f"{r[f'core_hours_{n}']:.2f}" for n in args.series if f"core_hours_{n}" in r)
+        nulls = " / ".join("-" if math.isnan(r.get(f"psi6_null_p95_{n}", math.nan)) else f"{r[f'psi6_null_p95_{n}']:.3f}"
+                           for n in args.series)
+        print(f"| ({r['phi_l']}, {r['phi_s']}) | {cell(r, 'g_contact')} | {cell(r, 'g_outer')} ({cell(r, 'R_outer', '{:.2f}')}) | "
+              f"{cell(r, 'll_contacts')} | {cell(r, 'psi6', '{:.3f}')} | {nulls} | {cell(r, 'S_max')} | {ch} |")
+
+
+if __name__ == "__main__":
+    main()
