@@ -9,7 +9,7 @@ to <out>/<name>.csv, plots the contact peak of g(R), the large-large contacts an
 patch null) against phi_s to <out>/<name>.png, and prints a markdown table.
 
     python3 scripts/against_ratio3.py [--runs runs/sweep] [--analyse BIN] [--out docs/reproduction]
-                                      [--series bidisperse bidisperse_separated] [--name bidisperse]
+                                      [--reference docs/reproduction/results.csv] [--series bidisperse bidisperse_separated] [--name bidisperse]
 """
 import argparse
 import math
@@ -37,10 +37,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     rp.add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
+    ap.add_argument("--reference", default="docs/reproduction/results.csv", help="the ratio3 rows to compare with")
     ap.add_argument("--series", nargs="+", default=["bidisperse", "bidisperse_separated"])
     ap.add_argument("--name", default="bidisperse", help="base name of the csv and png written to --out")
     args = ap.parse_args(argv)
-    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(os.path.join(args.out, "results.csv")).values()}
+    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference).values()}
     rows = {}
     for series in args.series:
         for folder in rp.points_of(args.runs, series):
