@@ -6,7 +6,9 @@ The paper's checks of items 4 of issue 12: bidisperse spheres (+-10%, series bid
 separated start (series bidisperse_separated) should reach the states of the binary mixture. For
 each point finished in any of --series, writes one row per point with each series' observables
 to <out>/<name>.csv, plots the contact peak of g(R), the large-large contacts and Psi6 (with its
-patch null) against phi_s to <out>/<name>.png, and prints a markdown table.
+patch null) against phi_s to <out>/<name>.png, and prints a markdown table. The large-large
+contacts are also given over 1-2 s (`ll_contacts_early_<series>`), against the analysis window,
+to show whether a start (the separated one) is still relaxing.
 
     python3 scripts/against_ratio3.py [--runs runs/sweep] [--analyse BIN] [--out docs/reproduction]
                                       [--reference docs/reproduction/results.csv] [--series bidisperse bidisperse_separated] [--name bidisperse]
@@ -57,6 +59,9 @@ def main(argv=None):
             row[f"core_hours_{series}"] = rec["wall_seconds"] / 3600
             row[f"N_{series}"] = rec["N_l"] + rec["N_s"]
             row[f"dt_{series}"] = rec["dt"]
+            # the first second of sampling against the analysis window: is the state still changing?
+            row[f"ll_contacts_early_{series}"] = rp.large_contacts(os.path.join(folder, "dump.lammpstrj"),
+                                                                   round(1.0 / rec["dt"]), round(2.0 / rec["dt"]))[0]
     rows = [rows[k] for k in sorted(rows)]
     cols = sorted({c for r in rows for c in r}, key=lambda c: (c not in ("phi_l", "phi_s"), c))
     rp.write_csv(os.path.join(args.out, f"{args.name}.csv"), [{c: r.get(c, math.nan) for c in cols} for r in rows])
@@ -85,14 +90,16 @@ def main(argv=None):
         return " / ".join("-" if math.isnan(r.get(f"{key}_{n}", math.nan)) else fmt.format(r[f"{key}_{n}"]) for n in names)
 
     print(f"values: {' / '.join(names)}")
-    print("| point | contact peak | outer peak (R/d_l) | l-l contacts | Psi6 | Psi6 null p95 | S_max | core-h |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| point | contact peak | outer peak (R/d_l) | l-l contacts | l-l contacts at 1-2 s | Psi6 | Psi6 null p95 | S_max | core-h |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         ch = " / ".join(f"{r[f'core_hours_{n}']:.2f}" for n in args.series if f"core_hours_{n}" in r)
         nulls = " / ".join("-" if math.isnan(r.get(f"psi6_null_p95_{n}", math.nan)) else f"{r[f'psi6_null_p95_{n}']:.3f}"
                            for n in args.series)
+        early = " / ".join("-" if math.isnan(r.get(f"ll_contacts_early_{n}", math.nan)) else f"{r[f'll_contacts_early_{n}']:.3g}"
+                           for n in args.series)
         print(f"| ({r['phi_l']}, {r['phi_s']}) | {cell(r, 'g_contact')} | {cell(r, 'g_outer')} ({cell(r, 'R_outer', '{:.2f}')}) | "
-              f"{cell(r, 'll_contacts')} | {cell(r, 'psi6', '{:.3f}')} | {nulls} | {cell(r, 'S_max')} | {ch} |")
+              f"{cell(r, 'll_contacts')} | {early} | {cell(r, 'psi6', '{:.3f}')} | {nulls} | {cell(r, 'S_max')} | {ch} |")
 
 
 if __name__ == "__main__":
