@@ -46,9 +46,7 @@ def main(argv=None):
     ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference).values()}
     rows = {}
     for series in args.series:
-        for folder in rp.points_of(args.runs, series):
-            if not os.path.exists(os.path.join(folder, "analysis", "summary.json")):
-                continue
+        for folder in rp.points_of(args.runs, series):  # the analysed points only
             rec = rp.point_record(series, folder, args.analyse)
             k = key_of(rec["phi_l"], rec["phi_s"])
             row = rows.setdefault(k, {"phi_l": k[0], "phi_s": k[1]})

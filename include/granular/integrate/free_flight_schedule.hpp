@@ -117,16 +117,18 @@ public:
     if (window_of(step) != window_) open_window(window_of(step));
     auto& bucket = fine_[fine_of(step)];
     std::uint64_t fired = 0;
+    const auto live = [&](const wake_event& e) { return !awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]; };
     while (!bucket.empty()) {
       round_.clear();
       // A stale event stays stale within the step (a sphere falls asleep only in the sleep
-      // phase), so it is dropped before the sort.
+      // phase), so it is dropped before the sort; a live one may go stale when an earlier
+      // event of the round wakes its sphere, so it is tested again when it comes up.
       for (const wake_event& e : bucket)
-        if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) round_.push_back(e);
+        if (live(e)) round_.push_back(e);
       bucket.clear();
       std::sort(round_.begin(), round_.end());
       for (const wake_event& e : round_)
-        if (!awake_[e.sphere] && e.sleep_count == sleeps_[e.sphere]) {
+        if (live(e)) {
           due(e.sphere, e.kind);
           ++fired;
         }
