@@ -15,7 +15,7 @@ description: "finding 2: phi_l = 0.55, phi_s 0.7 and 0.8, 3 seeds, to >= 100 s (
 defaults:
   phi_large: 0.55
   d_small: 0.001
-  t_end: 80
+  t_end: 100
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
