@@ -12,6 +12,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
     python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6 and g(R) peak against time
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
+    python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -22,7 +23,10 @@ point's banked state with the run's newest checkpoint. status prints, per point,
 reached, the windows banked and Psi6 in the last two fifths of the run, and per state point
 (the seeds of a point pooled, all banked over the same span) whether Psi6 has levelled off: the
 change from the fourth to the fifth fifth, seed by seed, is within its seed error (issue 12's
-criterion). A run stopped in the middle of a window loses that window (its next session's dump
+criterion). states pools, for each state point of one or more series, every seed's mean over
+the windows inside [--from, --to] into a mean and its seed error (the scatter between seeds),
+and draws Psi6 (with the patch null), the contact peak of g(R) and the large-large contacts
+against phi_s, one line per phi_l. A run stopped in the middle of a window loses that window (its next session's dump
 starts after it): let the runs end on a whole window, as a t_end in whole seconds does.
 """
 import argparse
@@ -417,10 +421,98 @@ def table(args):
     return 0
 
 
+STATE_KEYS = ("psi6", "psi6_null_p95", "psi6_local", "S_max", "g_contact", "g_outer", "ll_contacts",
+              "T_h_large", "T_z_large", "T_h_small")
+POINT_NAME = re.compile(r"^pl([0-9.]+)_ps([0-9.]+)(?:_s\d+)?$")
+
+
+def states(args):
+    """Per state point (the seeds of a point pooled) over the windows inside [--from, --to]: each
+    seed's mean over its windows, then the mean over seeds and its standard error. Writes
+    <store>/states_<series...>_<from>-<to>.csv and .png, prints a markdown table. A seed whose
+    windows do not cover the span is left out and named."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t_from, t_to = args.t_from, args.t_to
+    groups = {}
+    for series in args.series:
+        for r in read_windows(os.path.join(args.store, series, "windows.csv")):
+            t0, t1 = float(r["t0"]), float(r["t1"])
+            if t0 >= t_from - 1e-9 and t1 <= t_to + 1e-9:
+                state = re.sub(r"_s\d+$", "", r["point"])
+                groups.setdefault(state, {}).setdefault((series, r["point"]), []).append(r)
+    if not groups:
+        print(f"no banked windows of {', '.join(args.series)} inside {t_from:g}-{t_to:g} s")
+        return 1
+    need = round((t_to - t_from) / args.window)
+    out_rows = []
+    for state, seeds in groups.items():
+        m = POINT_NAME.match(state)
+        if not m:
+            print(f"{state}: not a pl<phi_l>_ps<phi_s> name; skipped")
+            continue
+        full = {k: v for k, v in seeds.items() if len(v) >= need}
+        for (series, point), v in seeds.items():
+            if len(v) < need:
+                print(f"{series}/{point}: {len(v)} of {need} windows in {t_from:g}-{t_to:g} s; left out")
+        if not full:
+            continue
+        row = {"phi_l": float(m.group(1)), "phi_s": float(m.group(2)), "seeds": len(full),
+               "series": " ".join(sorted({s for s, _ in full}))}
+        for key in STATE_KEYS:
+            per_seed = []
+            for v in full.values():
+                vals = [float(r[key]) for r in v if r.get(key) not in (None, "")]
+                if vals:
+                    per_seed.append(statistics.fmean(vals))
+            if len(per_seed) >= 2:
+                row[key], row[key + "_err"] = seed_mean(per_seed)
+            else:
+                row[key], row[key + "_err"] = (per_seed[0] if per_seed else math.nan), math.nan
+        out_rows.append(row)
+    out_rows.sort(key=lambda r: (r["phi_l"], r["phi_s"]))
+    base = os.path.join(args.store, f"states_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
+    cols = ["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err")]
+    with open(base + ".csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for r in out_rows:
+            w.writerow(r)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for phi_l in sorted({r["phi_l"] for r in out_rows}):
+        sel = [r for r in out_rows if r["phi_l"] == phi_l]
+        xs = [r["phi_s"] for r in sel]
+        for ax, key in zip(axes, ("psi6", "g_contact", "ll_contacts")):
+            line = ax.errorbar(xs, [r[key] for r in sel], yerr=[0 if math.isnan(r[key + "_err"]) else r[key + "_err"] for r in sel],
+                               marker="o", capsize=3, label=f"phi_l = {phi_l:g}")
+            if key == "psi6":
+                ax.plot(xs, [r["psi6_null_p95"] for r in sel], "--", lw=0.9, color=line[0].get_color(),
+                        label=f"phi_l = {phi_l:g}, patch null p95")
+    for ax, title in zip(axes, ("global Psi6", "contact peak of g(R)", "large-large contacts per large sphere")):
+        ax.set_xlabel("phi_s")
+        ax.set_title(f"{title}, {t_from:g}-{t_to:g} s", fontsize=10)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{', '.join(args.series)}: mean over seeds, bars = seed error (standard error over seeds)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(base + ".png", dpi=110)
+    pm = lambda r, k, d=3: f"{r[k]:.{d}f}" + ("" if math.isnan(r[k + "_err"]) else f" +- {r[k + '_err']:.{d}f}")
+    print(f"{t_from:g}-{t_to:g} s, mean over seeds +- seed error")
+    print("| (phi_l, phi_s) | seeds | Psi6 | Psi6 null p95 | contact peak of g(R) | l-l contacts per large sphere | S(k) peak |")
+    print("|---|---|---|---|---|---|---|")
+    for r in out_rows:
+        print(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {pm(r, 'psi6')} | {pm(r, 'psi6_null_p95')} | "
+              f"{pm(r, 'g_contact', 2)} | {pm(r, 'll_contacts')} | {pm(r, 'S_max', 1)} |")
+    print(f"wrote {base}.csv, {base}.png")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table"))
-    ap.add_argument("--series", required=True)
+    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table", "states"))
+    ap.add_argument("--series", required=True, nargs="+", help="one series; states takes several")
+    ap.add_argument("--from", dest="t_from", type=float, help="states: start of the span [s]")
+    ap.add_argument("--to", dest="t_to", type=float, help="states: end of the span [s]")
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
@@ -431,6 +523,13 @@ def main(argv=None):
         ap.error(f"--window {args.window} must be > 0")
     if args.every < 1:
         ap.error(f"--every {args.every} must be >= 1")
+    if args.command == "states":
+        if args.t_from is None or args.t_to is None or not args.t_to > args.t_from >= 0:
+            ap.error(f"states needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
+        return states(args)
+    if len(args.series) != 1:
+        ap.error(f"{args.command} takes one --series (got {len(args.series)})")
+    args.series = args.series[0]
     return {"bank": bank, "restore": restore, "status": status, "plot": plot, "table": table}[args.command](args)
 
 

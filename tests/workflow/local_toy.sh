@@ -139,6 +139,12 @@ for p in "${POINTS[@]}"; do
 done
 unset SM_EXTRA
 
+# 5b. Started inside workflow/ with the relative runs_dir of config.yaml, the runs would go to
+#     workflow/runs/ beside none of the existing ones: refused, naming the directory to start from.
+(cd "$SRC/workflow" && snakemake -n -c1 all_ratio3 --config build_dir="$BUILD") > "$T/inside.out" 2>&1; rc=$?
+check "[ $rc -ne 0 ] && grep -q 'Start it from the repository root' '$T/inside.out' && [ ! -e '$SRC/workflow/runs' ]" \
+  "a start inside workflow/ was not refused (rc $rc): $(tail -3 "$T/inside.out")"
+
 # 6. Runs longer than a session (scripts/long_runs.py, docs/workflow.md): a longer t_end extends
 #    a finished point (resumed, not restarted); the bank takes its windows and its state; restored
 #    into another work directory without its outputs, a still longer t_end continues it with
@@ -161,6 +167,31 @@ for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
 PYEOF" "bank of the extended toy points (rc $rc): $(tail -5 "$T/bank.out")"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
 check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
+# states pools seeds across series over a span: two "seeds" of pl0.2_ps0.8 made from the banked
+# windows (the second one's Psi6 raised by 0.1) give the mean of both and a seed error of 0.05
+mkdir -p "$T/st/seedA" "$T/st/seedB"
+/usr/bin/python3 - "$T/store/toy2/windows.csv" "$T/st" <<'PYEOF'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8']
+for sub, name, shift in (('seedA', 'pl0.2_ps0.8_s1', 0.0), ('seedB', 'pl0.2_ps0.8_s2', 0.1)):
+    with open(f'{sys.argv[2]}/{sub}/windows.csv', 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        for r in rows:
+            w.writerow(dict(r, point=name, psi6=float(r['psi6']) + shift))
+PYEOF
+"${LR[@]}" states --series seedA seedB --store "$T/st" --window 0.001 --from 0.002 --to 0.005 > "$T/states.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' '$T/st/states_seedA_seedB_0.002-0.005.csv' <<'PYEOF'
+import csv, statistics, sys
+w = [float(r['psi6']) for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8' and float(r['t0']) >= 0.002 - 1e-12 and float(r['t1']) <= 0.005 + 1e-12]
+assert len(w) == 3, w
+(s,) = list(csv.DictReader(open(sys.argv[2])))
+assert int(s['seeds']) == 2 and float(s['phi_l']) == 0.2 and float(s['phi_s']) == 0.8, s
+assert abs(float(s['psi6']) - (statistics.fmean(w) + 0.05)) < 1e-9, (s['psi6'], w)
+assert abs(float(s['psi6_err']) - 0.05) < 1e-9, s['psi6_err']
+PYEOF" "states over two seeds (rc $rc): $(tail -5 "$T/states.out")"
+"${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/f/runs/toy2/$p/checkpoint.bin' ] && [ ! -e '$T/f/runs/toy2/$p/series.csv' ]" "restore (rc $rc): $(cat "$T/restore.out")"
 SM_EXTRA=$(toy_t_end 0.008) sm "$T/f" runs_toy2 > "$T/f.out" 2>&1; rc=$?
