@@ -9,6 +9,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py restore --series finding2     # before the runs: bank -> runs/
     timeout -s INT 2h snakemake -c2 all_finding2 ...            # the runs go on from there
     python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
+    python3 scripts/long_runs.py bank --series seeds --windows-only ...  # finished runs: their windows, no state
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
     python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6 and g(R) peak against time
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
@@ -217,7 +218,7 @@ def bank_windows(folder, point, args, rows, have, state):
 
 def bank(args):
     runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series)
-    os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
+    os.makedirs(store if args.windows_only else os.path.join(store, "checkpoints"), exist_ok=True)
     table = os.path.join(store, "windows.csv")
     rows = read_windows(table)
     widths = {round(float(r["t1"]) - float(r["t0"]), 9) for r in rows}
@@ -232,7 +233,8 @@ def bank(args):
             state = run_state(folder)
             if state is None:
                 continue
-            bank_state(folder, point, store, state.steps, state.time)  # the state first: it is what the next session needs
+            if not args.windows_only:
+                bank_state(folder, point, store, state.steps, state.time)  # the state first: it is what the next session needs
             bank_windows(folder, point, args, rows, have, state)
         except Exception as e:  # one broken point must not cost the others their bank
             failed.append(point)
@@ -516,6 +518,8 @@ def main(argv=None):
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
+    ap.add_argument("--windows-only", action="store_true",
+                    help="bank: keep the windows only, not the state (runs that finished and will not be continued)")
     ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)

@@ -167,6 +167,9 @@ for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
 PYEOF" "bank of the extended toy points (rc $rc): $(tail -5 "$T/bank.out")"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
 check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_w/toy2/windows.csv') -eq 5 ] && [ ! -e '$T/store_w/toy2/checkpoints' ]" \
+  "bank --windows-only (rc $rc): $(tail -3 "$T/bank_w.out")"
 # states pools seeds across series over a span: two "seeds" of pl0.2_ps0.8 made from the banked
 # windows (the second one's Psi6 raised by 0.1) give the mean of both and a seed error of 0.05
 mkdir -p "$T/st/seedA" "$T/st/seedB"

@@ -9,13 +9,15 @@
 # spheres). seed = 100 + 10 p + r for point p = 0..7 in the order below and seed r = 1..3; the
 # point's name keeps r (_s1.._s3), which scripts/long_runs.py pools as the seeds of one state point.
 #
-# Like finding2 the runs go on from session to session (docs/workflow.md, "Runs longer than a
-# session"): restore (scripts/long_runs.py restore --series seeds), raise t_end, snakemake -c2
-# all_seeds, bank. t_end is how far the runs have been asked to go so far (the target is 30 s).
-description: "seeds: eight ratio-3 points x 3 seeds, to >= 30 s (continued across sessions)"
+# A run of 30 s costs 0.1-0.5 core-hours (skip path, 4-6 ns per particle-step), one seed of all
+# eight points about 2 core-hours, so a session runs whole seeds to the end: e.g.
+#   snakemake -c2 $(grep -o 'pl[0-9.]*_ps[0-9.]*_s1' workflow/series/seeds.yaml | sed 's|.*|runs/sweep/seeds/&/analysis/summary.json|')
+# or simply `snakemake -c2 all_seeds` where the budget allows all 24; each finished run is kept as
+# its windows (scripts/long_runs.py bank --series seeds --windows-only), not as its state.
+description: "seeds: eight ratio-3 points x 3 seeds, 30 s each"
 defaults:
   d_small: 0.001
-  t_end: 5
+  t_end: 30
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
