@@ -437,45 +437,55 @@ def states(args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
-    groups = {}
+    groups, widths = {}, set()
     for series in args.series:
         for r in read_windows(os.path.join(args.store, series, "windows.csv")):
             t0, t1 = float(r["t0"]), float(r["t1"])
+            widths.add(round(t1 - t0, 9))
+            m = POINT_NAME.match(r["point"])
+            if not m:
+                print(f"{series}/{r['point']}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
+                continue
             if t0 >= t_from - 1e-9 and t1 <= t_to + 1e-9:
-                state = re.sub(r"_s\d+$", "", r["point"])
+                state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
                 groups.setdefault(state, {}).setdefault((series, r["point"]), []).append(r)
-    if not groups:
-        print(f"no banked windows of {', '.join(args.series)} inside {t_from:g}-{t_to:g} s")
+    if len(widths) > 1:
+        print(f"long_runs.py: the windows of {', '.join(args.series)} have different widths "
+              f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled", file=sys.stderr)
         return 1
-    need = round((t_to - t_from) / args.window)
+    if not groups:
+        print(f"no banked windows of {', '.join(args.series)} inside {t_from:g}-{t_to:g} s", file=sys.stderr)
+        return 1
+    (width,) = widths
+    need = math.floor(t_to / width + 1e-9) - math.ceil(t_from / width - 1e-9)  # whole windows in the span
     out_rows = []
-    for state, seeds in groups.items():
-        m = POINT_NAME.match(state)
-        if not m:
-            print(f"{state}: not a pl<phi_l>_ps<phi_s> name; skipped")
-            continue
+    for state, seeds in sorted(groups.items()):
         full = {k: v for k, v in seeds.items() if len(v) >= need}
-        for (series, point), v in seeds.items():
+        for (series, point), v in sorted(seeds.items()):
             if len(v) < need:
                 print(f"{series}/{point}: {len(v)} of {need} windows in {t_from:g}-{t_to:g} s; left out")
         if not full:
             continue
-        row = {"phi_l": float(m.group(1)), "phi_s": float(m.group(2)), "seeds": len(full),
+        row = {"phi_l": state[0], "phi_s": state[1], "seeds": len(full),
                "series": " ".join(sorted({s for s, _ in full}))}
         for key in STATE_KEYS:
             per_seed = []
             for v in full.values():
-                vals = [float(r[key]) for r in v if r.get(key) not in (None, "")]
+                vals = [x for x in (float(r[key]) for r in v if r.get(key) not in (None, "")) if math.isfinite(x)]
                 if vals:
                     per_seed.append(statistics.fmean(vals))
+            row[key + "_n"] = len(per_seed)  # seeds with a value: fewer than `seeds` where a column is empty
             if len(per_seed) >= 2:
                 row[key], row[key + "_err"] = seed_mean(per_seed)
             else:
                 row[key], row[key + "_err"] = (per_seed[0] if per_seed else math.nan), math.nan
         out_rows.append(row)
-    out_rows.sort(key=lambda r: (r["phi_l"], r["phi_s"]))
+    if not out_rows:
+        print(f"long_runs.py: no run of {', '.join(args.series)} covers {t_from:g}-{t_to:g} s with whole windows",
+              file=sys.stderr)
+        return 1
     base = os.path.join(args.store, f"states_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
-    cols = ["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err")]
+    cols = ["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err", k + "_n")]
     with open(base + ".csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()

@@ -180,18 +180,19 @@ for sub, name, shift in (('seedA', 'pl0.2_ps0.8_s1', 0.0), ('seedB', 'pl0.2_ps0.
     with open(f'{sys.argv[2]}/{sub}/windows.csv', 'w', newline='') as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
-        for r in rows:
-            w.writerow(dict(r, point=name, psi6=float(r['psi6']) + shift))
+        for r in rows:  # seed A's first window of the span without large-large contacts (nan, as bank writes it)
+            w.writerow(dict(r, point=name, psi6=float(r['psi6']) + shift, **({'ll_contacts': 'nan'} if abs(float(r['t0']) - 0.002) < 1e-12 and not shift else {})))
 PYEOF
 "${LR[@]}" states --series seedA seedB --store "$T/st" --window 0.001 --from 0.002 --to 0.005 > "$T/states.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' '$T/st/states_seedA_seedB_0.002-0.005.csv' <<'PYEOF'
-import csv, statistics, sys
+import csv, math, statistics, sys
 w = [float(r['psi6']) for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8' and float(r['t0']) >= 0.002 - 1e-12 and float(r['t1']) <= 0.005 + 1e-12]
 assert len(w) == 3, w
 (s,) = list(csv.DictReader(open(sys.argv[2])))
 assert int(s['seeds']) == 2 and float(s['phi_l']) == 0.2 and float(s['phi_s']) == 0.8, s
 assert abs(float(s['psi6']) - (statistics.fmean(w) + 0.05)) < 1e-9, (s['psi6'], w)
 assert abs(float(s['psi6_err']) - 0.05) < 1e-9, s['psi6_err']
+assert math.isfinite(float(s['ll_contacts'])) and int(s['ll_contacts_n']) == 2, (s['ll_contacts'], s['ll_contacts_n'])
 PYEOF" "states over two seeds (rc $rc): $(tail -5 "$T/states.out")"
 "${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"

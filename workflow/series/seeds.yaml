@@ -29,9 +29,9 @@ points:
   - {name: pl0.2_ps0.9_s1, phi_large: 0.2, phi_small: 0.9, seed: 111}
   - {name: pl0.2_ps0.9_s2, phi_large: 0.2, phi_small: 0.9, seed: 112}
   - {name: pl0.2_ps0.9_s3, phi_large: 0.2, phi_small: 0.9, seed: 113}
-  - {name: pl0.2_ps1.0_s1, phi_large: 0.2, phi_small: 1.0, seed: 121}
-  - {name: pl0.2_ps1.0_s2, phi_large: 0.2, phi_small: 1.0, seed: 122}
-  - {name: pl0.2_ps1.0_s3, phi_large: 0.2, phi_small: 1.0, seed: 123}
+  - {name: pl0.2_ps1_s1, phi_large: 0.2, phi_small: 1.0, seed: 121}
+  - {name: pl0.2_ps1_s2, phi_large: 0.2, phi_small: 1.0, seed: 122}
+  - {name: pl0.2_ps1_s3, phi_large: 0.2, phi_small: 1.0, seed: 123}
   - {name: pl0.2_ps1.2_s1, phi_large: 0.2, phi_small: 1.2, seed: 131}
   - {name: pl0.2_ps1.2_s2, phi_large: 0.2, phi_small: 1.2, seed: 132}
   - {name: pl0.2_ps1.2_s3, phi_large: 0.2, phi_small: 1.2, seed: 133}
