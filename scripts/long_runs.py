@@ -446,15 +446,16 @@ def states(args):
             if not m:
                 print(f"{series}/{r['point']}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
                 continue
+            state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
+            seed_rows = groups.setdefault(state, {}).setdefault((series, r["point"]), [])  # every seed, to name those left out
             if t0 >= t_from - 1e-9 and t1 <= t_to + 1e-9:
-                state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
-                groups.setdefault(state, {}).setdefault((series, r["point"]), []).append(r)
+                seed_rows.append(r)
     if len(widths) > 1:
         print(f"long_runs.py: the windows of {', '.join(args.series)} have different widths "
               f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled", file=sys.stderr)
         return 1
     if not groups:
-        print(f"no banked windows of {', '.join(args.series)} inside {t_from:g}-{t_to:g} s", file=sys.stderr)
+        print(f"no banked windows of {', '.join(args.series)}", file=sys.stderr)
         return 1
     (width,) = widths
     need = math.floor(t_to / width + 1e-9) - math.ceil(t_from / width - 1e-9)  # whole windows in the span
