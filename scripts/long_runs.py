@@ -14,6 +14,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6 and g(R) peak against time
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
     python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
+    python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -27,7 +28,8 @@ change from the fourth to the fifth fifth, seed by seed, is within its seed erro
 criterion). states pools, for each state point of one or more series, every seed's mean over
 the windows inside [--from, --to] into a mean and its seed error (the scatter between seeds),
 and draws Psi6 (with the patch null), the contact peak of g(R) and the large-large contacts
-against phi_s, one line per phi_l. A run stopped in the middle of a window loses that window (its next session's dump
+against phi_s, one line per phi_l. rdf does the same for the whole g(R) curve, from the dumps of
+the runs still on disk (this session's). A run stopped in the middle of a window loses that window (its next session's dump
 starts after it): let the runs end on a whole window, as a t_end in whole seconds does.
 """
 import argparse
@@ -520,9 +522,72 @@ def states(args):
     return 0
 
 
+def rdf(args):
+    """g(R) of the large spheres over [--from, --to] for every run of the series still here (its
+    dump must cover the span: runs of this session), pooled per state point: the mean over seeds
+    and its standard error in every bin. Writes <store>/rdf_<series...>_<from>-<to>.csv and .png
+    (a panel per phi_l, a curve per phi_s with its seed band)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t_from, t_to = args.t_from, args.t_to
+    curves = {}
+    for series in args.series:
+        runs = os.path.join(args.runs, series)
+        for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+            folder, m = os.path.join(runs, point), POINT_NAME.match(point)
+            state = run_state(os.path.join(runs, point)) if m else None
+            if state is None or not os.path.exists(os.path.join(folder, "dump.lammpstrj")):
+                continue
+            if max(state.outputs_from, state.t_sample) > t_from + 1e-9 or state.time < t_to - 1e-9:
+                print(f"{series}/{point}: its dump covers {max(state.outputs_from, state.t_sample):g}-{state.time:g} s, "
+                      f"not {t_from:g}-{t_to:g} s; left out")
+                continue
+            out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
+            d = rp.read_csv(os.path.join(out, "rdf.csv"))
+            curves.setdefault((float(m.group(1)), float(m.group(2))), []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
+    if not curves:
+        print(f"long_runs.py: no run of {', '.join(args.series)} under {args.runs} covers {t_from:g}-{t_to:g} s", file=sys.stderr)
+        return 1
+    base = os.path.join(args.store, f"rdf_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
+    pooled = {}
+    with open(base + ".csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["phi_l", "phi_s", "seeds", "r_over_d", "g", "g_err"])
+        for (phi_l, phi_s), cs in sorted(curves.items()):
+            r = cs[0][1]
+            if any(len(c[1]) != len(r) or not np.allclose(c[1], r) for c in cs):
+                raise SystemExit(f"long_runs.py: the runs of ({phi_l:g}, {phi_s:g}) have g(R) on different R grids")
+            g = np.array([c[2] for c in cs])
+            mean = g.mean(axis=0)
+            err = g.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else np.full_like(mean, np.nan)
+            pooled[(phi_l, phi_s)] = (r, mean, err, len(cs))
+            for ri, gi, ei in zip(r, mean, err):
+                w.writerow([f"{phi_l:g}", f"{phi_s:g}", len(cs), f"{ri:g}", f"{gi:.6g}", f"{ei:.6g}"])
+    rows = sorted({k[0] for k in pooled})
+    fig, axes = plt.subplots(1, len(rows), figsize=(5.5 * len(rows), 3.8), squeeze=False)
+    for ax, phi_l in zip(axes[0], rows):
+        for (pl, ps), (r, mean, err, n) in sorted(pooled.items()):
+            if pl != phi_l:
+                continue
+            line, = ax.plot(r, mean, lw=1.2, label=f"phi_s = {ps:g} ({n} seed{'s' if n > 1 else ''})")
+            if n > 1:
+                ax.fill_between(r, mean - err, mean + err, color=line.get_color(), alpha=0.3, lw=0)
+        ax.axhline(1.0, color="0.5", lw=0.6)
+        ax.set_xlim(0, 6)
+        ax.set_xlabel("R / d_l")
+        ax.set_ylabel("g(R) of the large spheres (xy)")
+        ax.set_title(f"phi_l = {phi_l:g}, {t_from:g}-{t_to:g} s (band: seed error)", fontsize=10)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(base + ".png", dpi=110)
+    print(f"wrote {base}.csv, {base}.png ({sum(len(c) for c in curves.values())} runs, {len(pooled)} state points)")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table", "states"))
+    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table", "states", "rdf"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states takes several")
     ap.add_argument("--from", dest="t_from", type=float, help="states: start of the span [s]")
     ap.add_argument("--to", dest="t_to", type=float, help="states: end of the span [s]")
@@ -538,10 +603,10 @@ def main(argv=None):
         ap.error(f"--window {args.window} must be > 0")
     if args.every < 1:
         ap.error(f"--every {args.every} must be >= 1")
-    if args.command == "states":
+    if args.command in ("states", "rdf"):
         if args.t_from is None or args.t_to is None or not args.t_to > args.t_from >= 0:
-            ap.error(f"states needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
-        return states(args)
+            ap.error(f"{args.command} needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
+        return (states if args.command == "states" else rdf)(args)
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]

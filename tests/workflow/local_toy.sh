@@ -194,6 +194,20 @@ assert abs(float(s['psi6']) - (statistics.fmean(w) + 0.05)) < 1e-9, (s['psi6'], 
 assert abs(float(s['psi6_err']) - 0.05) < 1e-9, s['psi6_err']
 assert math.isfinite(float(s['ll_contacts'])) and int(s['ll_contacts_n']) == 2, (s['ll_contacts'], s['ll_contacts_n'])
 PYEOF" "states over two seeds (rc $rc): $(tail -5 "$T/states.out")"
+# rdf: g(R) over a span of the runs' dumps, per state point (one seed each here): the pooled curve
+# is the run's own g(R) over that span; a span beyond the dumps is refused
+"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/st/rdf_toy2_0.002-0.004.csv' '$T/e/runs/toy2/pl0.2_ps0.8/windows/t0.002-0.004/rdf.csv' <<'PYEOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {(r['phi_l'], r['phi_s']) for r in rows} == {('0.2', '0.8'), ('0.55', '0.6')}, rows[:2]
+own = [float(r['g']) for r in csv.DictReader(open(sys.argv[2]))]
+mine = [float(r['g']) for r in rows if r['phi_l'] == '0.2']
+assert len(own) == len(mine) and max(abs(a - b) for a, b in zip(own, mine)) < 1e-5 * max(own), (own[:5], mine[:5])
+assert max(own) > 0
+PYEOF" "rdf over 0.002-0.004 s (rc $rc): $(tail -3 "$T/rdf.out")"
+"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 5 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'left out' '$T/rdf_bad.out'" "rdf accepted a span beyond the dumps (rc $rc): $(tail -2 "$T/rdf_bad.out")"
 "${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
