@@ -74,7 +74,16 @@ def checkpoint_step(path):
 
 # A run as the bank sees it: the step and time of its checkpoint, dt, where its outputs start
 # (outputs_from_step in config.json, in seconds) and where its sampling starts (t_sample).
-RunState = collections.namedtuple("RunState", "steps time dt outputs_from t_sample")
+class RunState(collections.namedtuple("RunState", "steps time dt outputs_from t_sample")):
+    @property
+    def dump_from(self):
+        """Where the run's dump starts: its outputs' start or the sampling start, the later."""
+        return max(self.outputs_from, self.t_sample)
+
+
+def whole_windows(t_from, t_to, width):
+    """The indices k of the windows [k W, (k + 1) W) that lie wholly inside [t_from, t_to]."""
+    return range(math.ceil(t_from / width - 1e-9), math.floor(t_to / width + 1e-9))
 
 
 def run_state(folder):
@@ -194,9 +203,7 @@ def bank_windows(folder, point, args, rows, have, state):
     """Analyses the run's windows [k W, (k + 1) W) that lie wholly in its dump (from the start of
     its outputs and t_sample on, up to its checkpoint) and are not yet banked; appends them to rows."""
     dt = state.dt
-    first = max(state.outputs_from, state.t_sample)
-    k0, k1 = math.ceil(first / args.window - 1e-9), math.floor(state.time / args.window + 1e-9)
-    todo = [(k * args.window, (k + 1) * args.window) for k in range(k0, k1)
+    todo = [(k * args.window, (k + 1) * args.window) for k in whole_windows(state.dump_from, state.time, args.window)
             if (point, round(k * args.window, 6)) not in have]
     dump = os.path.join(folder, "dump.lammpstrj")
     if not todo or not os.path.exists(dump):
@@ -460,7 +467,7 @@ def states(args):
         print(f"no banked windows of {', '.join(args.series)}", file=sys.stderr)
         return 1
     (width,) = widths
-    need = math.floor(t_to / width + 1e-9) - math.ceil(t_from / width - 1e-9)  # whole windows in the span
+    need = len(whole_windows(t_from, t_to, width))
     out_rows = []
     for state, seeds in sorted(groups.items()):
         full = {k: v for k, v in seeds.items() if len(v) >= need}
@@ -536,11 +543,11 @@ def rdf(args):
         runs = os.path.join(args.runs, series)
         for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
             folder, m = os.path.join(runs, point), POINT_NAME.match(point)
-            state = run_state(os.path.join(runs, point)) if m else None
+            state = run_state(folder) if m else None
             if state is None or not os.path.exists(os.path.join(folder, "dump.lammpstrj")):
                 continue
-            if max(state.outputs_from, state.t_sample) > t_from + 1e-9 or state.time < t_to - 1e-9:
-                print(f"{series}/{point}: its dump covers {max(state.outputs_from, state.t_sample):g}-{state.time:g} s, "
+            if state.dump_from > t_from + 1e-9 or state.time < t_to - 1e-9:
+                print(f"{series}/{point}: its dump covers {state.dump_from:g}-{state.time:g} s, "
                       f"not {t_from:g}-{t_to:g} s; left out")
                 continue
             out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
@@ -588,9 +595,9 @@ def rdf(args):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table", "states", "rdf"))
-    ap.add_argument("--series", required=True, nargs="+", help="one series; states takes several")
-    ap.add_argument("--from", dest="t_from", type=float, help="states: start of the span [s]")
-    ap.add_argument("--to", dest="t_to", type=float, help="states: end of the span [s]")
+    ap.add_argument("--series", required=True, nargs="+", help="one series; states and rdf take several")
+    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf: start of the span [s]")
+    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf: end of the span [s]")
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
