@@ -15,6 +15,8 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
     python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
+    python3 scripts/long_runs.py adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1 ...
+                                                                # a finished run goes on in another series
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -29,7 +31,10 @@ criterion). states pools, for each state point of one or more series, every seed
 the windows inside [--from, --to] into a mean and its seed error (the scatter between seeds),
 and draws Psi6 (with the patch null), the contact peak of g(R) and the large-large contacts
 against phi_s, one line per phi_l. rdf does the same for the whole g(R) curve, from the dumps of
-the runs still on disk (this session's). A run stopped in the middle of a window loses that window (its next session's dump
+the runs still on disk (this session's). adopt banks runs of another series (on disk, their
+windows banked) as points of this one, where the two series files give them the same parameters
+apart from t_end and free_flight: restored, the workflow continues them in this series; states
+and rdf count a run that two series hold once. A run stopped in the middle of a window loses that window (its next session's dump
 starts after it): let the runs end on a whole window, as a t_end in whole seconds does.
 """
 import argparse
@@ -255,6 +260,75 @@ def bank(args):
     return 0
 
 
+def series_point(series_dir, config_path, series, point):
+    """A point's parameters as the workflow merges them (workflow/config.yaml's defaults, the
+    series' defaults:, the row; workflow/Snakefile, load_series), or None where the series has
+    no such point. Profiles are left out: both sides of a comparison run under the same one."""
+    import yaml
+    path = os.path.join(series_dir, series + ".yaml")
+    if not os.path.exists(path):
+        raise SystemExit(f"long_runs.py: no series file {path}")
+    with open(config_path) as f:
+        merged = dict((yaml.safe_load(f) or {}).get("defaults", {}) or {})
+    with open(path) as f:
+        doc = yaml.safe_load(f) or {}
+    merged.update(doc.get("defaults", {}) or {})
+    number = lambda x: f"{x:g}" if isinstance(x, (int, float)) else str(x)  # the Snakefile's _number
+    for row in doc.get("points") or []:
+        p = dict(merged, **{k: v for k, v in row.items() if k != "name"})
+        if str(row.get("name") or f"pl{number(p.get('phi_large'))}_ps{number(p.get('phi_small'))}") == point:
+            return p
+    return None
+
+
+# what may differ between the two series of an adopted run: what run_point.sh resumes across
+RESUMABLE_KEYS = ("t_end", "free_flight")
+
+
+def adopt(args):
+    """Banks runs of another series (--from-series, still on disk) as points of --series: their
+    state into <store>/<series>/checkpoints/ and their banked windows into its windows.csv, so
+    that restore and the workflow continue them there (a run of 30 s going on to 100 s). The
+    point must be in both series files with the same parameters apart from t_end and
+    free_flight: the same run, which run_point.sh resumes instead of starting afresh."""
+    src_runs = os.path.join(args.runs, args.from_series)
+    src_rows = read_windows(os.path.join(args.store, args.from_series, "windows.csv"))
+    store = os.path.join(args.store, args.series)
+    table = os.path.join(store, "windows.csv")
+    rows = read_windows(table)
+    have = {(r["point"], round(float(r["t0"]), 6)): r for r in rows}
+    for point in args.points:
+        here, there = (series_point(args.series_dir, args.config, s, point) for s in (args.series, args.from_series))
+        for s, p in ((args.series, here), (args.from_series, there)):
+            if p is None:
+                raise SystemExit(f"long_runs.py: {os.path.join(args.series_dir, s)}.yaml has no point {point}")
+        differ = sorted(k for k in set(here) | set(there) if k not in RESUMABLE_KEYS and here.get(k) != there.get(k))
+        if differ:
+            raise SystemExit(f"long_runs.py: {point} differs between {args.from_series} and {args.series} in "
+                             + ", ".join(f"{k} ({there.get(k)!r} against {here.get(k)!r})" for k in differ)
+                             + ": not the same run, so the workflow would start it afresh")
+        folder = os.path.join(src_runs, point)
+        state = run_state(folder)
+        if state is None:
+            raise SystemExit(f"long_runs.py: {folder} holds no run (checkpoint.bin and config.json)")
+        mine = [r for r in src_rows if r["point"] == point]
+        if not mine:
+            raise SystemExit(f"long_runs.py: {args.from_series} has no banked windows of {point}: bank them first")
+        for r in mine:
+            old = have.get((point, round(float(r["t0"]), 6)))
+            if old is not None and old["psi6"] != r["psi6"]:
+                raise SystemExit(f"long_runs.py: {args.series} already holds another {point} "
+                                 f"(Psi6 {old['psi6']} against {r['psi6']} at {r['t0']} s)")
+        os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
+        bank_state(folder, point, store, state.steps, state.time)
+        new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
+        rows += new
+        have.update({(point, round(float(r["t0"]), 6)): r for r in new})
+        write_windows(table, rows)
+        print(f"{point}: adopted from {args.from_series} at t = {state.time:g} s with {len(mine)} banked windows")
+    return 0
+
+
 def restore(args):
     runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series, "checkpoints")
     for name in sorted(os.listdir(store)) if os.path.isdir(store) else []:
@@ -446,7 +520,7 @@ def states(args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
-    groups, widths = {}, set()
+    groups, widths, seen = {}, set(), {}
     for series in args.series:
         for r in read_windows(os.path.join(args.store, series, "windows.csv")):
             t0, t1 = float(r["t0"]), float(r["t1"])
@@ -456,9 +530,20 @@ def states(args):
                 print(f"{series}/{r['point']}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
                 continue
             state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
-            seed_rows = groups.setdefault(state, {}).setdefault((series, r["point"]), [])  # every seed, to name those left out
+            seed = groups.setdefault(state, {}).setdefault(r["point"], {"series": set(), "rows": []})  # every seed, to name those left out
+            seed["series"].add(series)
+            # A point banked in two series (long_runs.py adopt: a run continued in another series)
+            # is one run: each of its windows counts once. Two runs under one name are refused.
+            first = seen.setdefault((r["point"], round(t0, 6)), (series, r))
+            if first[0] != series:
+                if first[1]["psi6"] != r["psi6"]:
+                    print(f"long_runs.py: {first[0]}/{r['point']} and {series}/{r['point']} differ at {t0:g} s "
+                          f"(Psi6 {first[1]['psi6']} against {r['psi6']}): two runs under one name, not pooled",
+                          file=sys.stderr)
+                    return 1
+                continue
             if t0 >= t_from - 1e-9 and t1 <= t_to + 1e-9:
-                seed_rows.append(r)
+                seed["rows"].append(r)
     if len(widths) > 1:
         print(f"long_runs.py: the windows of {', '.join(args.series)} have different widths "
               f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled", file=sys.stderr)
@@ -470,14 +555,14 @@ def states(args):
     need = len(whole_windows(t_from, t_to, width))
     out_rows = []
     for state, seeds in sorted(groups.items()):
-        full = {k: v for k, v in seeds.items() if len(v) >= need}
-        for (series, point), v in sorted(seeds.items()):
-            if len(v) < need:
-                print(f"{series}/{point}: {len(v)} of {need} windows in {t_from:g}-{t_to:g} s; left out")
+        full = {k: v["rows"] for k, v in seeds.items() if len(v["rows"]) >= need}
+        for point, v in sorted(seeds.items()):
+            if len(v["rows"]) < need:
+                print(f"{'+'.join(sorted(v['series']))}/{point}: {len(v['rows'])} of {need} windows in {t_from:g}-{t_to:g} s; left out")
         if not full:
             continue
         row = {"phi_l": state[0], "phi_s": state[1], "seeds": len(full),
-               "series": " ".join(sorted({s for s, _ in full}))}
+               "series": " ".join(sorted({s for k in full for s in seeds[k]["series"]}))}
         for key in STATE_KEYS:
             per_seed = []
             for v in full.values():
@@ -538,7 +623,7 @@ def rdf(args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
-    curves = {}
+    curves, counted = {}, {}
     for series in args.series:
         runs = os.path.join(args.runs, series)
         for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
@@ -550,6 +635,10 @@ def rdf(args):
                 print(f"{series}/{point}: its dump covers {state.dump_from:g}-{state.time:g} s, "
                       f"not {t_from:g}-{t_to:g} s; left out")
                 continue
+            if point in counted:  # the same run continued in another series (adopt) covers the span once
+                print(f"{series}/{point}: {counted[point]}/{point} covers {t_from:g}-{t_to:g} s already; counted once")
+                continue
+            counted[point] = series
             out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
             d = rp.read_csv(os.path.join(out, "rdf.csv"))
             curves.setdefault((float(m.group(1)), float(m.group(2))), []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
@@ -594,7 +683,7 @@ def rdf(args):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "status", "plot", "table", "states", "rdf"))
+    ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states and rdf take several")
     ap.add_argument("--from", dest="t_from", type=float, help="states, rdf: start of the span [s]")
     ap.add_argument("--to", dest="t_to", type=float, help="states, rdf: end of the span [s]")
@@ -604,6 +693,10 @@ def main(argv=None):
     ap.add_argument("--windows-only", action="store_true",
                     help="bank: keep the windows only, not the state (runs that finished and will not be continued)")
     ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
+    ap.add_argument("--from-series", help="adopt: the series whose runs (on disk, windows banked) become points of --series")
+    ap.add_argument("--points", nargs="+", help="adopt: the points to adopt")
+    ap.add_argument("--series-dir", default="workflow/series", help="adopt: the series files")
+    ap.add_argument("--config", default="workflow/config.yaml", help="adopt: the workflow's configuration (its defaults)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:
@@ -617,7 +710,9 @@ def main(argv=None):
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]
-    return {"bank": bank, "restore": restore, "status": status, "plot": plot, "table": table}[args.command](args)
+    if args.command == "adopt" and (not args.from_series or not args.points or args.from_series == args.series):
+        ap.error("adopt needs --from-series (another series than --series) and --points")
+    return {"bank": bank, "restore": restore, "adopt": adopt, "status": status, "plot": plot, "table": table}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -238,6 +238,41 @@ check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the ban
 "${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
+# 6b. adopt: a run of one series continued as a point of another (a 30 s seed going on to 100 s
+#     in finding2). Its state and windows are banked under the other series; restored there, the
+#     workflow resumes it rather than starting afresh; a point whose parameters differ is refused;
+#     states and rdf count a run that two series hold once, and refuse two runs under one name.
+printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, t_end: 0.5, free_flight: step}\n' > "$T/series/toy2b.yaml"
+printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, seed: 7}\n' > "$T/series/toy2c.yaml"
+LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --series-dir "$T/series" --from-series toy2 --points pl0.2_ps0.8)
+"${LRA[@]}" --series toy2c > "$T/adopt_bad.out" 2>&1; rc=$?
+check "[ $rc -ne 0 ] && grep -q 'differs between toy2 and toy2c in seed (1 against 7)' '$T/adopt_bad.out' && [ ! -e '$T/store/toy2c' ]" \
+  "adopt of a point with another seed was not refused (rc $rc): $(cat "$T/adopt_bad.out")"
+"${LRA[@]}" --series toy2b > "$T/adopt.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/store/toy2b/checkpoints/pl0.2_ps0.8.tar.xz' ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2b/windows.csv') -eq 7 ] && ! grep -q '^pl0.55' '$T/store/toy2b/windows.csv'" \
+  "adopt into toy2b (rc $rc): $(cat "$T/adopt.out")"
+"${LR[@]}" restore --series toy2b --runs "$T/h/runs" --store "$T/store" > /dev/null 2>&1
+SM_EXTRA=$(toy_t_end 0.009) sm "$T/h" runs_toy2b > "$T/h.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'resuming from .*--fresh-outputs' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log'" \
+  "the adopted point did not resume in its new series (rc $rc): $(tail -5 "$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log" 2>/dev/null || tail -5 "$T/h.out")"
+"${LR[@]}" states --series toy2 toy2b --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ab.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/states_toy2_toy2b_0.001-0.007.csv' '$T/store/toy2/windows.csv' <<'PYEOF'
+import csv, statistics, sys
+rows = {(r['phi_l'], r['phi_s']): r for r in csv.DictReader(open(sys.argv[1]))}
+r = rows[('0.2', '0.8')]
+own = statistics.fmean(float(w['psi6']) for w in csv.DictReader(open(sys.argv[2])) if w['point'] == 'pl0.2_ps0.8' and float(w['t1']) <= 0.007 + 1e-12)
+assert int(r['seeds']) == 1 and r['series'] == 'toy2 toy2b' and abs(float(r['psi6']) - own) < 1e-12, r
+PYEOF" "states counted the adopted run twice (rc $rc): $(tail -3 "$T/states_ab.out")"
+mkdir -p "$T/store/toy2d"
+awk -F, -v OFS=, 'NR > 1 && $1 == "pl0.2_ps0.8" { $5 = $5 + 0.1 } { print }' "$T/store/toy2b/windows.csv" > "$T/store/toy2d/windows.csv"
+"${LR[@]}" states --series toy2 toy2d --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'two runs under one name' '$T/states_ad.out'" "states pooled two runs under one name (rc $rc): $(tail -2 "$T/states_ad.out")"
+cp -r "$T/e/runs/toy2" "$T/e/runs/toy2x"
+"${LR[@]}" rdf --series toy2 toy2x --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_x.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'counted once' '$T/rdf_x.out' && [ \$(awk -F, 'NR > 1 { print \$3 }' '$T/st/rdf_toy2_toy2x_0.002-0.004.csv' | sort -u) = 1 ]" \
+  "rdf counted one run held by two series twice (rc $rc): $(tail -3 "$T/rdf_x.out")"
+rm -rf "$T/e/runs/toy2x"
+
 # 7. A series may move a point to the other free-flight path between sessions: a changed
 #    free_flight resumes the point from its checkpoint on that path (not restarted), and its
 #    config.json records the step of the switch.
