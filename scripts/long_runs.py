@@ -260,72 +260,126 @@ def bank(args):
     return 0
 
 
-def series_point(series_dir, config_path, series, point):
-    """A point's parameters as the workflow merges them (workflow/config.yaml's defaults, the
-    series' defaults:, the row; workflow/Snakefile, load_series), or None where the series has
-    no such point. Profiles are left out: both sides of a comparison run under the same one."""
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def series_file(series_dir, series):
+    for ext in (".yaml", ".yml"):
+        if os.path.exists(os.path.join(series_dir, series + ext)):
+            return os.path.join(series_dir, series + ext)
+    raise SystemExit(f"long_runs.py: no series file {os.path.join(series_dir, series)}.yaml")
+
+
+def point_args(series_dir, config_path, profile, series, point):
+    """The vibrated_mixture options the workflow gives a point, one list item each, as
+    workflow/Snakefile renders them (load_series, point_args): workflow/config.yaml's defaults,
+    the series' defaults:, the row, the profile's overrides; sorted keys, --key value, floats by
+    repr, booleans in lower case. None where the series has no such point."""
     import yaml
-    path = os.path.join(series_dir, series + ".yaml")
-    if not os.path.exists(path):
-        raise SystemExit(f"long_runs.py: no series file {path}")
     with open(config_path) as f:
-        merged = dict((yaml.safe_load(f) or {}).get("defaults", {}) or {})
+        cfg = yaml.safe_load(f) or {}
+    overrides = {}
+    if profile:
+        if profile not in (cfg.get("profiles") or {}):
+            raise SystemExit(f"long_runs.py: profile '{profile}' is not defined in {config_path}")
+        overrides = cfg["profiles"][profile].get("overrides") or {}
+    path = series_file(series_dir, series)
     with open(path) as f:
         doc = yaml.safe_load(f) or {}
-    merged.update(doc.get("defaults", {}) or {})
     number = lambda x: f"{x:g}" if isinstance(x, (int, float)) else str(x)  # the Snakefile's _number
+    found = []
     for row in doc.get("points") or []:
-        p = dict(merged, **{k: v for k, v in row.items() if k != "name"})
+        p = dict(cfg.get("defaults") or {})
+        p.update(doc.get("defaults") or {})
+        p.update({k: v for k, v in row.items() if k != "name"})
+        p.update(overrides)
         if str(row.get("name") or f"pl{number(p.get('phi_large'))}_ps{number(p.get('phi_small'))}") == point:
-            return p
-    return None
+            found.append(p)
+    if len(found) > 1:
+        raise SystemExit(f"long_runs.py: {path} has {len(found)} points named {point}")
+    if not found:
+        return None
+    out = []
+    for key, value in sorted(found[0].items()):
+        if isinstance(value, bool):
+            value = str(value).lower()
+        out += [f"--{key.replace('_', '-')}", repr(value) if isinstance(value, float) else str(value)]
+    return out
 
 
-# what may differ between the two series of an adopted run: what run_point.sh resumes across
-RESUMABLE_KEYS = ("t_end", "free_flight")
+# what run_point.sh resumes a run across (a longer t_end, the other free-flight path)
+RESUMABLE_OPTIONS = ("--t-end", "--free-flight")
+
+
+def fixed_options(args):
+    """{option: value} of a run's options without the resumable ones: what run_point.sh compares."""
+    return {args[i]: args[i + 1] for i in range(0, len(args) - 1, 2) if args[i] not in RESUMABLE_OPTIONS}
+
+
+def run_options(folder):
+    stamp = os.path.join(folder, "workflow_args.txt")
+    if not os.path.exists(stamp):
+        return None
+    with open(stamp) as f:
+        return fixed_options([line.rstrip("\n") for line in f if line.strip()])
 
 
 def adopt(args):
-    """Banks runs of another series (--from-series, still on disk) as points of --series: their
-    state into <store>/<series>/checkpoints/ and their banked windows into its windows.csv, so
-    that restore and the workflow continue them there (a run of 30 s going on to 100 s). The
-    point must be in both series files with the same parameters apart from t_end and
-    free_flight: the same run, which run_point.sh resumes instead of starting afresh."""
+    """Banks runs of another series (--from-series, still on disk, their windows banked) as points
+    of --series: their state into <store>/<series>/checkpoints/ and their windows into its
+    windows.csv, so that restore and the workflow continue them there (a run of 30 s going on to
+    100 s). The point's options in --series, rendered as the workflow renders them, must be the
+    run's own (its workflow_args.txt) apart from t_end and free_flight: what run_point.sh checks
+    before it resumes a run instead of starting it afresh."""
     src_runs = os.path.join(args.runs, args.from_series)
     src_rows = read_windows(os.path.join(args.store, args.from_series, "windows.csv"))
     store = os.path.join(args.store, args.series)
     table = os.path.join(store, "windows.csv")
     rows = read_windows(table)
+    widths = {round(float(r["t1"]) - float(r["t0"]), 9) for r in rows + src_rows}
+    if len(widths) > 1:
+        raise SystemExit(f"long_runs.py: the windows of {args.from_series} and {args.series} have different widths "
+                         f"({', '.join(f'{w:g}' for w in sorted(widths))} s)")
     have = {(r["point"], round(float(r["t0"]), 6)): r for r in rows}
     for point in args.points:
-        here, there = (series_point(args.series_dir, args.config, s, point) for s in (args.series, args.from_series))
-        for s, p in ((args.series, here), (args.from_series, there)):
-            if p is None:
-                raise SystemExit(f"long_runs.py: {os.path.join(args.series_dir, s)}.yaml has no point {point}")
-        differ = sorted(k for k in set(here) | set(there) if k not in RESUMABLE_KEYS and here.get(k) != there.get(k))
-        if differ:
-            raise SystemExit(f"long_runs.py: {point} differs between {args.from_series} and {args.series} in "
-                             + ", ".join(f"{k} ({there.get(k)!r} against {here.get(k)!r})" for k in differ)
-                             + ": not the same run, so the workflow would start it afresh")
+        want = point_args(args.series_dir, args.config, args.profile, args.series, point)
+        if want is None:
+            raise SystemExit(f"long_runs.py: {series_file(args.series_dir, args.series)} has no point {point}")
         folder = os.path.join(src_runs, point)
-        state = run_state(folder)
-        if state is None:
-            raise SystemExit(f"long_runs.py: {folder} holds no run (checkpoint.bin and config.json)")
+        state, got = run_state(folder), run_options(folder)
+        if state is None or got is None:
+            raise SystemExit(f"long_runs.py: {folder} holds no run of the workflow (checkpoint.bin, config.json, workflow_args.txt)")
+        want = fixed_options(want)
+        differ = sorted(k for k in set(want) | set(got) if want.get(k) != got.get(k))
+        if differ:
+            raise SystemExit(f"long_runs.py: the run {folder} and {point} of {args.series} differ in "
+                             + ", ".join(f"{k} ({got.get(k, 'unset')} against {want.get(k, 'unset')})" for k in differ)
+                             + ": not the same run, so the workflow would start it afresh")
         mine = [r for r in src_rows if r["point"] == point]
-        if not mine:
-            raise SystemExit(f"long_runs.py: {args.from_series} has no banked windows of {point}: bank them first")
+        width = next(iter(widths)) if widths else None
+        missing = [k * width for k in whole_windows(state.t_sample, state.time, width)
+                   if not any(abs(float(r["t0"]) - k * width) < 1e-6 for r in mine)] if width else [None]
+        if missing:
+            raise SystemExit(f"long_runs.py: {args.from_series} has not banked every window of {point} up to its "
+                             f"checkpoint at {state.time:g} s (missing from {missing[0]}): bank them first "
+                             f"(long_runs.py bank --series {args.from_series} --windows-only ...)")
         for r in mine:
             old = have.get((point, round(float(r["t0"]), 6)))
             if old is not None and old["psi6"] != r["psi6"]:
                 raise SystemExit(f"long_runs.py: {args.series} already holds another {point} "
                                  f"(Psi6 {old['psi6']} against {r['psi6']} at {r['t0']} s)")
-        os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
-        bank_state(folder, point, store, state.steps, state.time)
+        tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
+        if os.path.exists(tar_path) and banked_state(tar_path)[0] > state.steps:
+            print(f"{point}: {args.series} holds a newer state (t = {banked_state(tar_path)[1]:g} s); kept")
+        else:
+            os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
+            bank_state(folder, point, store, state.steps, state.time)
         new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
         rows += new
         have.update({(point, round(float(r["t0"]), 6)): r for r in new})
         write_windows(table, rows)
-        print(f"{point}: adopted from {args.from_series} at t = {state.time:g} s with {len(mine)} banked windows")
+        print(f"{point}: adopted from {args.from_series} (run at t = {state.time:g} s): {len(new)} of its "
+              f"{len(mine)} banked windows added")
     return 0
 
 
@@ -520,30 +574,34 @@ def states(args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
-    groups, widths, seen = {}, set(), {}
-    for series in args.series:
+    groups, widths, held = {}, set(), {}
+    for series in dict.fromkeys(args.series):  # a series named twice counts once
         for r in read_windows(os.path.join(args.store, series, "windows.csv")):
             t0, t1 = float(r["t0"]), float(r["t1"])
             widths.add(round(t1 - t0, 9))
-            m = POINT_NAME.match(r["point"])
-            if not m:
+            if not POINT_NAME.match(r["point"]):
                 print(f"{series}/{r['point']}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
                 continue
-            state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
-            seed = groups.setdefault(state, {}).setdefault(r["point"], {"series": set(), "rows": []})  # every seed, to name those left out
-            seed["series"].add(series)
-            # A point banked in two series (long_runs.py adopt: a run continued in another series)
-            # is one run: each of its windows counts once. Two runs under one name are refused.
-            first = seen.setdefault((r["point"], round(t0, 6)), (series, r))
-            if first[0] != series:
-                if first[1]["psi6"] != r["psi6"]:
-                    print(f"long_runs.py: {first[0]}/{r['point']} and {series}/{r['point']} differ at {t0:g} s "
-                          f"(Psi6 {first[1]['psi6']} against {r['psi6']}): two runs under one name, not pooled",
-                          file=sys.stderr)
-                    return 1
-                continue
-            if t0 >= t_from - 1e-9 and t1 <= t_to + 1e-9:
-                seed["rows"].append(r)
+            held.setdefault(r["point"], {}).setdefault(series, {})[round(t0, 6)] = r
+    # A point banked in several series (long_runs.py adopt: a run continued in another series)
+    # is one run when the series share windows of it and agree on them: each window counts once.
+    # The same name without a shared window, or with windows that differ, is two runs: refused.
+    for point, by_series in sorted(held.items()):
+        names = list(by_series)
+        windows = dict(by_series[names[0]])
+        for other in names[1:]:
+            shared = set(windows) & set(by_series[other])
+            if not shared or any(windows[t]["psi6"] != by_series[other][t]["psi6"] for t in shared):
+                print(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
+                      f"({'no window in common' if not shared else 'their windows differ'}): not pooled; "
+                      f"name them apart or leave one series out", file=sys.stderr)
+                return 1
+            windows.update(by_series[other])
+        m = POINT_NAME.match(point)
+        state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
+        groups.setdefault(state, {})[point] = {  # every seed, to name those left out
+            "series": set(names),
+            "rows": [r for r in windows.values() if float(r["t0"]) >= t_from - 1e-9 and float(r["t1"]) <= t_to + 1e-9]}
     if len(widths) > 1:
         print(f"long_runs.py: the windows of {', '.join(args.series)} have different widths "
               f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled", file=sys.stderr)
@@ -624,7 +682,7 @@ def rdf(args):
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
     curves, counted = {}, {}
-    for series in args.series:
+    for series in dict.fromkeys(args.series):  # a series named twice counts once
         runs = os.path.join(args.runs, series)
         for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
             folder, m = os.path.join(runs, point), POINT_NAME.match(point)
@@ -636,7 +694,12 @@ def rdf(args):
                       f"not {t_from:g}-{t_to:g} s; left out")
                 continue
             if point in counted:  # the same run continued in another series (adopt) covers the span once
-                print(f"{series}/{point}: {counted[point]}/{point} covers {t_from:g}-{t_to:g} s already; counted once")
+                first = counted[point]
+                if run_options(folder) != run_options(os.path.join(args.runs, first, point)):
+                    print(f"long_runs.py: {first}/{point} and {series}/{point} are two runs under one name "
+                          f"(their options differ): not pooled", file=sys.stderr)
+                    return 1
+                print(f"{series}/{point}: the same run as {first}/{point}, which covers {t_from:g}-{t_to:g} s; counted once")
                 continue
             counted[point] = series
             out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
@@ -695,8 +758,10 @@ def main(argv=None):
     ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
     ap.add_argument("--from-series", help="adopt: the series whose runs (on disk, windows banked) become points of --series")
     ap.add_argument("--points", nargs="+", help="adopt: the points to adopt")
-    ap.add_argument("--series-dir", default="workflow/series", help="adopt: the series files")
-    ap.add_argument("--config", default="workflow/config.yaml", help="adopt: the workflow's configuration (its defaults)")
+    ap.add_argument("--series-dir", default=os.path.join(REPO, "workflow", "series"), help="adopt: the series files")
+    ap.add_argument("--config", default=os.path.join(REPO, "workflow", "config.yaml"),
+                    help="adopt: the workflow's configuration (its defaults and profiles)")
+    ap.add_argument("--profile", help="adopt: the workflow profile the runs ran under (e.g. toy)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:

@@ -244,9 +244,9 @@ check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out
 #     states and rdf count a run that two series hold once, and refuse two runs under one name.
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, t_end: 0.5, free_flight: step}\n' > "$T/series/toy2b.yaml"
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, seed: 7}\n' > "$T/series/toy2c.yaml"
-LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --series-dir "$T/series" --from-series toy2 --points pl0.2_ps0.8)
+LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --series-dir "$T/series" --profile toy --from-series toy2 --points pl0.2_ps0.8)
 "${LRA[@]}" --series toy2c > "$T/adopt_bad.out" 2>&1; rc=$?
-check "[ $rc -ne 0 ] && grep -q 'differs between toy2 and toy2c in seed (1 against 7)' '$T/adopt_bad.out' && [ ! -e '$T/store/toy2c' ]" \
+check "[ $rc -ne 0 ] && grep -q 'differ in --seed (1 against 7)' '$T/adopt_bad.out' && [ ! -e '$T/store/toy2c' ]" \
   "adopt of a point with another seed was not refused (rc $rc): $(cat "$T/adopt_bad.out")"
 "${LRA[@]}" --series toy2b > "$T/adopt.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/store/toy2b/checkpoints/pl0.2_ps0.8.tar.xz' ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2b/windows.csv') -eq 7 ] && ! grep -q '^pl0.55' '$T/store/toy2b/windows.csv'" \
@@ -266,11 +266,24 @@ PYEOF" "states counted the adopted run twice (rc $rc): $(tail -3 "$T/states_ab.o
 mkdir -p "$T/store/toy2d"
 awk -F, -v OFS=, 'NR > 1 && $1 == "pl0.2_ps0.8" { $5 = $5 + 0.1 } { print }' "$T/store/toy2b/windows.csv" > "$T/store/toy2d/windows.csv"
 "${LR[@]}" states --series toy2 toy2d --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
-check "[ $rc -eq 1 ] && grep -q 'two runs under one name' '$T/states_ad.out'" "states pooled two runs under one name (rc $rc): $(tail -2 "$T/states_ad.out")"
+check "[ $rc -eq 1 ] && grep -q 'two runs under one name (their windows differ)' '$T/states_ad.out'" "states pooled two runs under one name (rc $rc): $(tail -2 "$T/states_ad.out")"
+# the same name in two series without a window in common: two runs, refused too; a series named
+# twice counts once (the point keeps its 6 windows of the span, not 12)
+mkdir -p "$T/store/toy2e"
+awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 >= 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/windows.csv"
+awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 < 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/early.csv"
+mkdir -p "$T/store/toy2f" && mv "$T/store/toy2e/early.csv" "$T/store/toy2f/windows.csv"
+"${LR[@]}" states --series toy2f toy2e --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ef.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'two runs under one name (no window in common)' '$T/states_ef.out'" "states joined two runs under one name without a common window (rc $rc): $(tail -2 "$T/states_ef.out")"
+"${LR[@]}" states --series toy2f toy2f --store "$T/store" --window 0.001 --from 0.001 --to 0.006 > "$T/states_ff.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q '3 of 5 windows' '$T/states_ff.out'" "a series named twice counted its windows twice (rc $rc): $(tail -2 "$T/states_ff.out")"
 cp -r "$T/e/runs/toy2" "$T/e/runs/toy2x"
 "${LR[@]}" rdf --series toy2 toy2x --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_x.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'counted once' '$T/rdf_x.out' && [ \$(awk -F, 'NR > 1 { print \$3 }' '$T/st/rdf_toy2_toy2x_0.002-0.004.csv' | sort -u) = 1 ]" \
   "rdf counted one run held by two series twice (rc $rc): $(tail -3 "$T/rdf_x.out")"
+sed -i 's/^1$/7/' "$T/e/runs/toy2x/pl0.2_ps0.8/workflow_args.txt"  # the seed: another run under the same name
+"${LR[@]}" rdf --series toy2 toy2x --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_y.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'two runs under one name (their options differ)' '$T/rdf_y.out'" "rdf pooled two runs under one name (rc $rc): $(tail -2 "$T/rdf_y.out")"
 rm -rf "$T/e/runs/toy2x"
 
 # 7. A series may move a point to the other free-flight path between sessions: a changed

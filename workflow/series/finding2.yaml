@@ -5,13 +5,19 @@
 # skip path (the same physics, about 2.5x faster here; docs/free-flight.md), switched at the
 # banked checkpoint (config.json's free_flight_switches records the step).
 #
-# No session can run 100 s of six points (about 3 core-hours per point), so the runs go on from
+# No session can run 100 s of these points (about 3 core-hours per point), so the runs go on from
 # session to session (docs/workflow.md, "Runs longer than a session"): each session restores the
 # banked states (scripts/long_runs.py restore --series finding2), raises t_end below by what its
 # budget allows, runs `snakemake -c2 all_finding2`, and banks the windows and states again
 # (scripts/long_runs.py bank). t_end here is how far the runs have been asked to go so far.
-# phi_s = 0.45, 0.5 and 0.6 join once these six have levelled off.
-description: "finding 2: phi_l = 0.55, phi_s 0.7 and 0.8, 3 seeds, to >= 100 s (continued across sessions)"
+#
+# phi_s = 0.45, 0.5 and 0.6 are the runs of the seeds series (30 s, skip path from the start;
+# seeds 151-153, 161-163, 171-173), continued here: the same options apart from t_end, banked into
+# this series at 30 s with `long_runs.py adopt --series finding2 --from-series seeds --points ...`
+# (docs/workflow.md), each row added here when its run is adopted. Their t_end below is how far
+# they have gone; raise it to continue them (restore first). Run from scratch, the workflow gives
+# the same runs bit for bit.
+description: "finding 2: phi_l = 0.55, phi_s 0.45-0.8, 3 seeds, to >= 100 s (continued across sessions)"
 defaults:
   phi_large: 0.55
   d_small: 0.001
@@ -27,3 +33,6 @@ points:
   - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1}
   - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2}
   - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3}
+  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 30}
+  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 30}
+  - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171, t_end: 30}
