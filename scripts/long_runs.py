@@ -15,6 +15,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
     python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
+    python3 scripts/long_runs.py snapshots --series seeds --from 28 --to 30 --analyse ...  # last frames, S(k) maps
     python3 scripts/long_runs.py adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1 ...
                                                                 # a finished run goes on in another series
 
@@ -672,16 +673,12 @@ def states(args):
     return 0
 
 
-def rdf(args):
-    """g(R) of the large spheres over [--from, --to] for every run of the series still here (its
-    dump must cover the span: runs of this session), pooled per state point: the mean over seeds
-    and its standard error in every bin. Writes <store>/rdf_<series...>_<from>-<to>.csv and .png
-    (a panel per phi_l, a curve per phi_s with its seed band)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    t_from, t_to = args.t_from, args.t_to
-    curves, counted = {}, {}
+def runs_covering(args, t_from, t_to):
+    """The runs of the series still on disk whose dump covers [t_from, t_to], one per point name,
+    as (phi_l, phi_s, series, point, folder, RunState, window analysis folder); names those left
+    out. A point in two series (adopt) is one run where both give it the same options, and two
+    runs under one name (other options) stop the command."""
+    found, counted = [], {}
     for series in dict.fromkeys(args.series):  # a series named twice counts once
         runs = os.path.join(args.runs, series)
         for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
@@ -696,15 +693,29 @@ def rdf(args):
             if point in counted:  # the same run continued in another series (adopt) covers the span once
                 first = counted[point]
                 if run_options(folder) != run_options(os.path.join(args.runs, first, point)):
-                    print(f"long_runs.py: {first}/{point} and {series}/{point} are two runs under one name "
-                          f"(their options differ): not pooled", file=sys.stderr)
-                    return 1
+                    raise SystemExit(f"long_runs.py: {first}/{point} and {series}/{point} are two runs under one name "
+                                     f"(their options differ): not pooled")
                 print(f"{series}/{point}: the same run as {first}/{point}, which covers {t_from:g}-{t_to:g} s; counted once")
                 continue
             counted[point] = series
             out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
-            d = rp.read_csv(os.path.join(out, "rdf.csv"))
-            curves.setdefault((float(m.group(1)), float(m.group(2))), []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
+            found.append((float(m.group(1)), float(m.group(2)), series, point, folder, state, out))
+    return found
+
+
+def rdf(args):
+    """g(R) of the large spheres over [--from, --to] for every run of the series still here (its
+    dump must cover the span: runs of this session), pooled per state point: the mean over seeds
+    and its standard error in every bin. Writes <store>/rdf_<series...>_<from>-<to>.csv and .png
+    (a panel per phi_l, a curve per phi_s with its seed band)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t_from, t_to = args.t_from, args.t_to
+    curves = {}
+    for phi_l, phi_s, series, point, folder, state, out in runs_covering(args, t_from, t_to):
+        d = rp.read_csv(os.path.join(out, "rdf.csv"))
+        curves.setdefault((phi_l, phi_s), []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
     if not curves:
         print(f"long_runs.py: no run of {', '.join(args.series)} under {args.runs} covers {t_from:g}-{t_to:g} s", file=sys.stderr)
         return 1
@@ -744,12 +755,66 @@ def rdf(args):
     return 0
 
 
+def snapshots(args):
+    """The runs still on disk whose dump covers [--from, --to] and ends at --to: each one's last
+    frame (discs to scale, large yellow, small purple) and its S(k) map over the span, a column
+    per state point and a row per seed. Writes <store>/snapshots_<series...>_<to>s.png and
+    sk_maps_<series...>_<from>-<to>s.png."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from plot_structure import draw_sk, draw_snapshot
+    t_from, t_to = args.t_from, args.t_to
+    runs = []
+    for r in runs_covering(args, t_from, t_to):
+        if abs(r[5].time - t_to) > 1e-9:
+            print(f"{r[2]}/{r[3]}: its dump ends at {r[5].time:g} s, not at {t_to:g} s; left out")
+        else:
+            runs.append(r)
+    if not runs:
+        print(f"long_runs.py: no run of {', '.join(args.series)} under {args.runs} ends at {t_to:g} s "
+              f"with a dump from {t_from:g} s", file=sys.stderr)
+        return 1
+    states_ = sorted({(r[0], r[1]) for r in runs})
+    seed_of = lambda point: int(re.search(r"_s(\d+)$", point).group(1)) if re.search(r"_s(\d+)$", point) else 1
+    seeds = sorted({seed_of(r[3]) for r in runs})
+    tag = '_'.join(args.series)
+    figs = {}
+    for kind in ("snapshots", "sk_maps"):
+        figs[kind] = plt.subplots(len(seeds), len(states_), figsize=(2.6 * len(states_), 2.7 * len(seeds)), squeeze=False)
+        for ax in figs[kind][1].flat:
+            ax.axis("off")
+    for phi_l, phi_s, series, point, folder, state, out in runs:
+        i, j = seeds.index(seed_of(point)), states_.index((phi_l, phi_s))
+        title = f"({phi_l:g}, {phi_s:g}) seed {seed_of(point)}"
+        ax = figs["snapshots"][1][i][j]
+        ax.axis("on")
+        draw_snapshot(ax, os.path.join(folder, "dump.lammpstrj"), title=f"{title}, {t_to:g} s")
+        ax = figs["sk_maps"][1][i][j]
+        ax.axis("on")
+        draw_sk(ax, out, title=title, k_lim=12)
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+    paths = (os.path.join(args.store, f"snapshots_{tag}_{t_to:g}s.png"),
+             os.path.join(args.store, f"sk_maps_{tag}_{t_from:g}-{t_to:g}s.png"))
+    names = ("snapshots", "sk_maps")
+    for kind, path in zip(names, paths):
+        fig = figs[kind][0]
+        fig.suptitle(f"{', '.join(args.series)}: " + (f"last frame, t = {t_to:g} s" if kind == "snapshots" else
+                     f"S(k) of the large spheres over {t_from:g}-{t_to:g} s (log colour, k d_l in [-12, 12])"), fontsize=10)
+        fig.tight_layout()
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+    print(f"wrote {paths[0]}, {paths[1]} ({len(runs)} runs, {len(states_)} state points)")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf"))
+    ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states and rdf take several")
-    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf: start of the span [s]")
-    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf: end of the span [s]")
+    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots: start of the span [s]")
+    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots: end of the span [s]")
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
@@ -768,10 +833,10 @@ def main(argv=None):
         ap.error(f"--window {args.window} must be > 0")
     if args.every < 1:
         ap.error(f"--every {args.every} must be >= 1")
-    if args.command in ("states", "rdf"):
+    if args.command in ("states", "rdf", "snapshots"):
         if args.t_from is None or args.t_to is None or not args.t_to > args.t_from >= 0:
             ap.error(f"{args.command} needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
-        return (states if args.command == "states" else rdf)(args)
+        return {"states": states, "rdf": rdf, "snapshots": snapshots}[args.command](args)
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]

@@ -208,6 +208,12 @@ assert max(own) > 0
 PYEOF" "rdf over 0.002-0.004 s (rc $rc): $(tail -3 "$T/rdf.out")"
 "${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 5 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'left out' '$T/rdf_bad.out'" "rdf accepted a span beyond the dumps (rc $rc): $(tail -2 "$T/rdf_bad.out")"
+# snapshots: the last frame and the S(k) map over the span of every run whose dump ends there
+"${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q '(2 runs, 2 state points)' '$T/snap.out' && [ -s '$T/st/snapshots_toy2_0.006s.png' ] && [ -s '$T/st/sk_maps_toy2_0.004-0.006s.png' ]" \
+  "snapshots (rc $rc): $(tail -3 "$T/snap.out")"
+"${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.003 --to 0.005 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'ends at 0.006 s, not at 0.005 s; left out' '$T/snap_bad.out'" "snapshots before the end of the dumps (rc $rc): $(tail -2 "$T/snap_bad.out")"
 "${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
