@@ -33,6 +33,6 @@ points:
   - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1}
   - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2}
   - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3}
-  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 30}
-  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 30}
-  - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171, t_end: 30}
+  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 60}
+  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 60}
+  - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171, t_end: 60}
