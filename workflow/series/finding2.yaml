@@ -36,9 +36,9 @@ points:
   - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 60}
   - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 60}
   - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171, t_end: 60}
-  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152, t_end: 30}
-  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162, t_end: 30}
-  - {name: pl0.55_ps0.6_s2, phi_small: 0.6, seed: 172, t_end: 30}
-  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153, t_end: 30}
-  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163, t_end: 30}
-  - {name: pl0.55_ps0.6_s3, phi_small: 0.6, seed: 173, t_end: 30}
+  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152, t_end: 60}
+  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162, t_end: 60}
+  - {name: pl0.55_ps0.6_s2, phi_small: 0.6, seed: 172, t_end: 60}
+  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153, t_end: 60}
+  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163, t_end: 60}
+  - {name: pl0.55_ps0.6_s3, phi_small: 0.6, seed: 173, t_end: 60}
