@@ -186,11 +186,12 @@ def split_windows(dump, dt, windows, out_dir):
 
 def bank_state(folder, point, store, steps, t_now):
     """The run's newest checkpoint (with config.json, workflow_args.txt and its newest summary,
-    banked as summary.partial.json) replaces the point's banked state when it is newer."""
+    banked as summary.partial.json) replaces the point's banked state when it is newer. Returns
+    the banked (steps, time) that it kept instead, or None where it banked the run's."""
     tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
     old = banked_state(tar_path) if os.path.exists(tar_path) else None
     if old is not None and old[0] >= steps:
-        return
+        return old
     tmp = tar_path + ".tmp"
     with tarfile.open(tmp, "w:xz") as t:
         for name in BANKED_FILES:
@@ -203,6 +204,7 @@ def bank_state(folder, point, store, steps, t_now):
             t.add(max(summaries, key=os.path.getmtime), arcname="summary.partial.json")
     os.replace(tmp, tar_path)
     print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
+    return None
 
 
 def bank_windows(folder, point, args, rows, have, state):
@@ -369,12 +371,10 @@ def adopt(args):
             if old is not None and old["psi6"] != r["psi6"]:
                 raise SystemExit(f"long_runs.py: {args.series} already holds another {point} "
                                  f"(Psi6 {old['psi6']} against {r['psi6']} at {r['t0']} s)")
-        tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
-        if os.path.exists(tar_path) and banked_state(tar_path)[0] > state.steps:
-            print(f"{point}: {args.series} holds a newer state (t = {banked_state(tar_path)[1]:g} s); kept")
-        else:
-            os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
-            bank_state(folder, point, store, state.steps, state.time)
+        os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
+        kept = bank_state(folder, point, store, state.steps, state.time)
+        if kept is not None and kept[0] > state.steps:
+            print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")
         new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
         rows += new
         have.update({(point, round(float(r["t0"]), 6)): r for r in new})
