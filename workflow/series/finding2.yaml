@@ -14,9 +14,9 @@
 # phi_s = 0.45, 0.5 and 0.6 are the runs of the seeds series (30 s, skip path from the start;
 # seeds 151-153, 161-163, 171-173), continued here: the same options apart from t_end, banked into
 # this series at 30 s with `long_runs.py adopt --series finding2 --from-series seeds --points ...`
-# (docs/workflow.md), each row added here when its run is adopted. Their t_end below is how far
-# they have gone; raise it to continue them (restore first). Run from scratch, the workflow gives
-# the same runs bit for bit.
+# (docs/workflow.md), each row added here when its run is adopted. They went to 60 s with a row
+# t_end of 60 and now take the series t_end. Run from scratch, the workflow gives the same runs
+# bit for bit.
 description: "finding 2: phi_l = 0.55, phi_s 0.45-0.8, 3 seeds, to >= 100 s (continued across sessions)"
 defaults:
   phi_large: 0.55
@@ -33,12 +33,12 @@ points:
   - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1}
   - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2}
   - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3}
-  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 60}
-  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 60}
-  - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171, t_end: 60}
-  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152, t_end: 60}
-  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162, t_end: 60}
-  - {name: pl0.55_ps0.6_s2, phi_small: 0.6, seed: 172, t_end: 60}
-  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153, t_end: 60}
-  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163, t_end: 60}
-  - {name: pl0.55_ps0.6_s3, phi_small: 0.6, seed: 173, t_end: 60}
+  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151}
+  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161}
+  - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171}
+  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152}
+  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162}
+  - {name: pl0.55_ps0.6_s2, phi_small: 0.6, seed: 172}
+  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153}
+  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163}
+  - {name: pl0.55_ps0.6_s3, phi_small: 0.6, seed: 173}
