@@ -17,6 +17,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
     python3 scripts/long_runs.py snapshots --series seeds --from 28 --to 30 --analyse ...  # last frames, S(k) maps
     python3 scripts/long_runs.py adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1 ...
+    python3 scripts/long_runs.py compare --series L100 --against seeds --from 5 --to 10   # same state as the seeds?
                                                                 # a finished run goes on in another series
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
@@ -266,48 +267,30 @@ def bank(args):
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+sys.path.insert(0, os.path.join(REPO, "workflow"))
+import state_points  # workflow/state_points.py: the Snakefile reads the series with it too
+
+
 def series_file(series_dir, series):
-    for ext in (".yaml", ".yml"):
-        if os.path.exists(os.path.join(series_dir, series + ext)):
-            return os.path.join(series_dir, series + ext)
-    raise SystemExit(f"long_runs.py: no series file {os.path.join(series_dir, series)}.yaml")
+    try:
+        return state_points.series_path(series_dir, series)
+    except ValueError as err:
+        raise SystemExit(f"long_runs.py: {err}")
 
 
 def point_args(series_dir, config_path, profile, series, point):
-    """The vibrated_mixture options the workflow gives a point, one list item each, as
-    workflow/Snakefile renders them (load_series, point_args): workflow/config.yaml's defaults,
-    the series' defaults:, the row, the profile's overrides; sorted keys, --key value, floats by
-    repr, booleans in lower case. None where the series has no such point."""
+    """The vibrated_mixture options the workflow gives a point, one list item each, rendered by
+    the module the Snakefile renders them with (workflow/state_points.py). None where the series
+    has no such point."""
     import yaml
     with open(config_path) as f:
         cfg = yaml.safe_load(f) or {}
-    overrides = {}
-    if profile:
-        if profile not in (cfg.get("profiles") or {}):
-            raise SystemExit(f"long_runs.py: profile '{profile}' is not defined in {config_path}")
-        overrides = cfg["profiles"][profile].get("overrides") or {}
-    path = series_file(series_dir, series)
-    with open(path) as f:
-        doc = yaml.safe_load(f) or {}
-    number = lambda x: f"{x:g}" if isinstance(x, (int, float)) else str(x)  # the Snakefile's _number
-    found = []
-    for row in doc.get("points") or []:
-        p = dict(cfg.get("defaults") or {})
-        p.update(doc.get("defaults") or {})
-        p.update({k: v for k, v in row.items() if k != "name"})
-        p.update(overrides)
-        if str(row.get("name") or f"pl{number(p.get('phi_large'))}_ps{number(p.get('phi_small'))}") == point:
-            found.append(p)
-    if len(found) > 1:
-        raise SystemExit(f"long_runs.py: {path} has {len(found)} points named {point}")
-    if not found:
-        return None
-    out = []
-    for key, value in sorted(found[0].items()):
-        if isinstance(value, bool):
-            value = str(value).lower()
-        out += [f"--{key.replace('_', '-')}", repr(value) if isinstance(value, float) else str(value)]
-    return out
+    try:
+        overrides = state_points.profile_overrides(cfg, profile)
+        _, points = state_points.load_series(series_file(series_dir, series), cfg.get("defaults"), overrides)
+    except ValueError as err:
+        raise SystemExit(f"long_runs.py: {err}")
+    return state_points.option_list(points[point]) if point in points else None
 
 
 # what run_point.sh resumes a run across (a longer t_end, the other free-flight path)
@@ -566,18 +549,14 @@ STATE_KEYS = ("psi6", "psi6_null_p95", "psi6_local", "S_max", "g_contact", "g_ou
 POINT_NAME = re.compile(r"^pl([0-9.]+)_ps([0-9.]+)(?:_s\d+)?$")
 
 
-def states(args):
-    """Per state point (the seeds of a point pooled) over the windows inside [--from, --to]: each
-    seed's mean over its windows, then the mean over seeds and its standard error. Writes
-    <store>/states_<series...>_<from>-<to>.csv and .png, prints a markdown table. A seed whose
-    windows do not cover the span is left out and named."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    t_from, t_to = args.t_from, args.t_to
+def pool_states(store, series_list, t_from, t_to):
+    """Rows of (phi_l, phi_s, seeds, series, <key>, <key>_err, <key>_n for STATE_KEYS): per state
+    point of the series, each seed's mean over its windows inside [t_from, t_to], then the mean
+    over seeds and its standard error (NaN for one seed). A seed whose windows do not cover the
+    span is left out and named; no result, or two runs under one name, stops the command."""
     groups, widths, held = {}, set(), {}
-    for series in dict.fromkeys(args.series):  # a series named twice counts once
-        for r in read_windows(os.path.join(args.store, series, "windows.csv")):
+    for series in dict.fromkeys(series_list):  # a series named twice counts once
+        for r in read_windows(os.path.join(store, series, "windows.csv")):
             t0, t1 = float(r["t0"]), float(r["t1"])
             widths.add(round(t1 - t0, 9))
             if not POINT_NAME.match(r["point"]):
@@ -593,10 +572,9 @@ def states(args):
         for other in names[1:]:
             shared = set(windows) & set(by_series[other])
             if not shared or any(windows[t]["psi6"] != by_series[other][t]["psi6"] for t in shared):
-                print(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
-                      f"({'no window in common' if not shared else 'their windows differ'}): not pooled; "
-                      f"name them apart or leave one series out", file=sys.stderr)
-                return 1
+                raise SystemExit(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
+                                 f"({'no window in common' if not shared else 'their windows differ'}): not pooled; "
+                                 f"name them apart or leave one series out")
             windows.update(by_series[other])
         m = POINT_NAME.match(point)
         state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
@@ -604,12 +582,10 @@ def states(args):
             "series": set(names),
             "rows": [r for r in windows.values() if float(r["t0"]) >= t_from - 1e-9 and float(r["t1"]) <= t_to + 1e-9]}
     if len(widths) > 1:
-        print(f"long_runs.py: the windows of {', '.join(args.series)} have different widths "
-              f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled", file=sys.stderr)
-        return 1
+        raise SystemExit(f"long_runs.py: the windows of {', '.join(series_list)} have different widths "
+                         f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled")
     if not groups:
-        print(f"no banked windows of {', '.join(args.series)}", file=sys.stderr)
-        return 1
+        raise SystemExit(f"no banked windows of {', '.join(series_list)}")
     (width,) = widths
     need = len(whole_windows(t_from, t_to, width))
     out_rows = []
@@ -635,9 +611,19 @@ def states(args):
                 row[key], row[key + "_err"] = (per_seed[0] if per_seed else math.nan), math.nan
         out_rows.append(row)
     if not out_rows:
-        print(f"long_runs.py: no run of {', '.join(args.series)} covers {t_from:g}-{t_to:g} s with whole windows",
-              file=sys.stderr)
-        return 1
+        raise SystemExit(f"long_runs.py: no run of {', '.join(series_list)} covers {t_from:g}-{t_to:g} s with whole windows")
+    return out_rows
+
+
+def states(args):
+    """Per state point (the seeds of a point pooled, pool_states) over the windows inside
+    [--from, --to]. Writes <store>/states_<series...>_<from>-<to>.csv and .png, prints a markdown
+    table."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t_from, t_to = args.t_from, args.t_to
+    out_rows = pool_states(args.store, args.series, t_from, t_to)
     base = os.path.join(args.store, f"states_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
     cols = ["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err", k + "_n")]
     with open(base + ".csv", "w", newline="") as f:
@@ -670,6 +656,110 @@ def states(args):
         print(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {pm(r, 'psi6')} | {pm(r, 'psi6_null_p95')} | "
               f"{pm(r, 'g_contact', 2)} | {pm(r, 'll_contacts')} | {pm(r, 'S_max', 1)} |")
     print(f"wrote {base}.csv, {base}.png")
+    return 0
+
+
+COMPARE_KEYS = (("psi6", "Psi6", 3), ("g_contact", "contact peak of g(R)", 2),
+                ("ll_contacts", "large-large contacts per large sphere", 3), ("S_max", "S(k) peak", 1))
+
+
+def compare(args):
+    """The state points of --series (one or more seeds each) against the same points of
+    --against (two or more seeds each) over the windows inside [--from, --to] (pool_states): for
+    Psi6, the contact peak, the contacts and the S(k) peak, the ratio and z = (test - ref) /
+    (s_ref sqrt(1/n_ref + 1/n_test)), s_ref the scatter of single runs of --against (the standard
+    deviation over its seeds), taken as the scatter of single runs of --series too: a test of "the
+    same state" at the reference's run-to-run noise. Writes <store>/compare_<series>_vs_<against>
+    _<from>-<to>.csv and .png (and g(R) of both, rdf_compare_...png, where the dumps of both are
+    on disk), prints a markdown table."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t_from, t_to = args.t_from, args.t_to
+    tests = pool_states(args.store, args.series, t_from, t_to)
+    refs = {(r["phi_l"], r["phi_s"]): r for r in pool_states(args.store, args.against, t_from, t_to)}
+    rows = []
+    for t in tests:
+        ref = refs.get((t["phi_l"], t["phi_s"]))
+        if ref is None or ref["seeds"] < 2:
+            print(f"({t['phi_l']:g}, {t['phi_s']:g}): {'no' if ref is None else 'one'} run of "
+                  f"{', '.join(args.against)} covers {t_from:g}-{t_to:g} s; left out")
+            continue
+        row = {"phi_l": t["phi_l"], "phi_s": t["phi_s"], "seeds": t["seeds"], "ref_seeds": ref["seeds"]}
+        for key, _, _ in COMPARE_KEYS + (("psi6_null_p95", "", 3),):
+            sd = ref[key + "_err"] * math.sqrt(ref[key + "_n"]) if ref[key + "_n"] >= 2 else math.nan
+            n_test = max(t[key + "_n"], 1)
+            se = sd * math.sqrt(1.0 / ref[key + "_n"] + 1.0 / n_test) if math.isfinite(sd) else math.nan
+            row.update({key: t[key], key + "_ref": ref[key], key + "_ref_sd": sd,
+                        key + "_ratio": t[key] / ref[key] if ref[key] else math.nan,
+                        key + "_z": (t[key] - ref[key]) / se if se and math.isfinite(se) and se > 0 else math.nan})
+        rows.append(row)
+    if not rows:
+        raise SystemExit(f"long_runs.py: no state point of {', '.join(args.series)} has two or more runs of "
+                         f"{', '.join(args.against)} over {t_from:g}-{t_to:g} s")
+    base = os.path.join(args.store, f"compare_{'_'.join(args.series)}_vs_{'_'.join(args.against)}_{t_from:g}-{t_to:g}")
+    cols = list(rows[0])
+    with open(base + ".csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        w.writerows(rows)
+    fig, axes = plt.subplots(1, len(COMPARE_KEYS), figsize=(16, 3.8))
+    for ax, (key, title, _) in zip(axes, COMPARE_KEYS):
+        for k, phi_l in enumerate(sorted({r["phi_l"] for r in rows})):
+            sel = sorted((r for r in rows if r["phi_l"] == phi_l), key=lambda r: r["phi_s"])
+            xs = [r["phi_s"] for r in sel]
+            ax.errorbar(xs, [r[key + "_ref"] for r in sel], yerr=[r[key + "_ref_sd"] for r in sel], fmt="o", capsize=3,
+                        color=f"C{k}", mfc="none", label=f"{'+'.join(args.against)}, phi_l = {phi_l:g} (bar: s.d. of one run)")
+            ax.plot(xs, [r[key] for r in sel], "s", color=f"C{k}", label=f"{'+'.join(args.series)}, phi_l = {phi_l:g}")
+            if key == "psi6":
+                ax.plot(xs, [r["psi6_null_p95"] for r in sel], "_", ms=14, color=f"C{k}", label=f"{'+'.join(args.series)} patch null p95")
+        ax.set_xlabel("phi_s")
+        ax.set_title(f"{title}, {t_from:g}-{t_to:g} s", fontsize=10)
+    axes[0].legend(fontsize=6)
+    fig.suptitle(f"{', '.join(args.series)} (squares) against {', '.join(args.against)} (circles: mean over seeds)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(base + ".png", dpi=110)
+    print(f"{', '.join(args.series)} against {', '.join(args.against)}, {t_from:g}-{t_to:g} s: value / reference "
+          f"(mean over its seeds +- s.d. of one run), ratio, z")
+    print("| (phi_l, phi_s) | seeds | " + " | ".join(title for _, title, _ in COMPARE_KEYS) + " |")
+    print("|---|---|" + "---|" * len(COMPARE_KEYS))
+    for r in rows:
+        cells = [f"{r[k]:.{d}f} / {r[k + '_ref']:.{d}f} +- {r[k + '_ref_sd']:.{d}f} ({r[k + '_ratio']:.2f}, z = {r[k + '_z']:+.1f})"
+                 for k, _, d in COMPARE_KEYS]
+        print(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} vs {r['ref_seeds']} | " + " | ".join(cells) + " |")
+    print(f"wrote {base}.csv, {base}.png")
+    # g(R) of both where the dumps are here: the reference's mean over seeds with the band of one
+    # run's scatter, and the test's runs
+    curves = {}
+    for which, series in (("test", args.series), ("ref", args.against)):
+        sub = argparse.Namespace(**{**vars(args), "series": series})
+        for phi_l, phi_s, _, point, _, _, out in runs_covering(sub, t_from, t_to):
+            if any((r["phi_l"], r["phi_s"]) == (phi_l, phi_s) for r in rows):
+                d = rp.read_csv(os.path.join(out, "rdf.csv"))
+                curves.setdefault((phi_l, phi_s), {}).setdefault(which, []).append((d["r_over_d"], d["g"]))
+    both = {k: v for k, v in sorted(curves.items()) if len(v.get("ref", [])) >= 2 and v.get("test")}
+    if not both:
+        print("g(R): the dumps of both series over the span are not here; no g(R) figure")
+        return 0
+    fig, axes = plt.subplots(1, len(both), figsize=(4.6 * len(both), 3.6), squeeze=False)
+    for ax, ((phi_l, phi_s), v) in zip(axes[0], both.items()):
+        r = v["ref"][0][0]
+        g = np.array([c[1] for c in v["ref"] if len(c[0]) == len(r)])
+        mean, sd = g.mean(axis=0), g.std(axis=0, ddof=1)
+        ax.plot(r, mean, color="C0", lw=1.2, label=f"{'+'.join(args.against)} ({len(g)} seeds)")
+        ax.fill_between(r, mean - sd, mean + sd, color="C0", alpha=0.25, lw=0)
+        for i, (rt, gt) in enumerate(v["test"]):
+            ax.plot(rt, gt, color="C3", lw=1.0, label=f"{'+'.join(args.series)}" if i == 0 else None)
+        ax.axhline(1.0, color="0.5", lw=0.6)
+        ax.set_xlim(0, 6)
+        ax.set_xlabel("R / d_l")
+        ax.set_title(f"({phi_l:g}, {phi_s:g}), {t_from:g}-{t_to:g} s (band: s.d. of one run)", fontsize=9)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("g(R) of the large spheres (xy)")
+    fig.tight_layout()
+    path = os.path.join(args.store, f"rdf_compare_{'_'.join(args.series)}_vs_{'_'.join(args.against)}_{t_from:g}-{t_to:g}.png")
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
     return 0
 
 
@@ -811,7 +901,8 @@ def snapshots(args):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots"))
+    ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots",
+                                        "compare"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states and rdf take several")
     ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots: start of the span [s]")
     ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots: end of the span [s]")
@@ -827,16 +918,19 @@ def main(argv=None):
     ap.add_argument("--config", default=os.path.join(REPO, "workflow", "config.yaml"),
                     help="adopt: the workflow's configuration (its defaults and profiles)")
     ap.add_argument("--profile", help="adopt: the workflow profile the runs ran under (e.g. toy)")
+    ap.add_argument("--against", nargs="+", help="compare: the reference series (two or more seeds per state point)")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:
         ap.error(f"--window {args.window} must be > 0")
     if args.every < 1:
         ap.error(f"--every {args.every} must be >= 1")
-    if args.command in ("states", "rdf", "snapshots"):
+    if args.command in ("states", "rdf", "snapshots", "compare"):
         if args.t_from is None or args.t_to is None or not args.t_to > args.t_from >= 0:
             ap.error(f"{args.command} needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
-        return {"states": states, "rdf": rdf, "snapshots": snapshots}[args.command](args)
+        if args.command == "compare" and (not args.against or set(args.against) & set(args.series)):
+            ap.error("compare needs --against: reference series other than --series")
+        return {"states": states, "rdf": rdf, "snapshots": snapshots, "compare": compare}[args.command](args)
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]

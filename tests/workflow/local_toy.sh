@@ -194,6 +194,33 @@ assert abs(float(s['psi6']) - (statistics.fmean(w) + 0.05)) < 1e-9, (s['psi6'], 
 assert abs(float(s['psi6_err']) - 0.05) < 1e-9, s['psi6_err']
 assert math.isfinite(float(s['ll_contacts'])) and int(s['ll_contacts_n']) == 2, (s['ll_contacts'], s['ll_contacts_n'])
 PYEOF" "states over two seeds (rc $rc): $(tail -5 "$T/states.out")"
+# compare: one run ("single", Psi6 raised by 0.25) against the two seeds above (mean m + 0.05, s.d.
+# of one run 0.1/sqrt(2)): ratio (m + 0.25)/(m + 0.05), z = 0.2 / (0.0707 sqrt(1/2 + 1)) = 2.31
+mkdir -p "$T/st/single"
+/usr/bin/python3 - "$T/store/toy2/windows.csv" "$T/st/single/windows.csv" <<'PYEOF'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8']
+with open(sys.argv[2], 'w', newline='') as f:
+    w = csv.DictWriter(f, fieldnames=list(rows[0]))
+    w.writeheader()
+    for r in rows:
+        w.writerow(dict(r, psi6=float(r['psi6']) + 0.25))
+PYEOF
+"${LR[@]}" compare --series single --against seedA seedB --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.005 > "$T/compare.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' '$T/st/compare_single_vs_seedA_seedB_0.002-0.005.csv' <<'PYEOF'
+import csv, math, statistics, sys
+w = [float(r['psi6']) for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8' and float(r['t0']) >= 0.002 - 1e-12 and float(r['t1']) <= 0.005 + 1e-12]
+m = statistics.fmean(w)
+(c,) = list(csv.DictReader(open(sys.argv[2])))
+assert int(c['seeds']) == 1 and int(c['ref_seeds']) == 2, c
+assert abs(float(c['psi6']) - (m + 0.25)) < 1e-9 and abs(float(c['psi6_ref']) - (m + 0.05)) < 1e-9, c
+assert abs(float(c['psi6_ref_sd']) - 0.1 / math.sqrt(2)) < 1e-9, c['psi6_ref_sd']
+assert abs(float(c['psi6_ratio']) - (m + 0.25) / (m + 0.05)) < 1e-9, c['psi6_ratio']
+assert abs(float(c['psi6_z']) - 0.2 / (0.1 / math.sqrt(2) * math.sqrt(1.5))) < 1e-6, c['psi6_z']
+assert abs(float(c['g_contact_ratio']) - 1) < 1e-9 and float(c['g_contact_ref_sd']) == 0, c  # g(R) the same in all three
+PYEOF" "compare one run against two seeds (rc $rc): $(tail -5 "$T/compare.out")"
+"${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
 # rdf: g(R) over a span of the runs' dumps, per state point (one seed each here): the pooled curve
 # is the run's own g(R) over that span; a span beyond the dumps is refused
 "${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf.out" 2>&1; rc=$?
