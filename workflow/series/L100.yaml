@@ -1,7 +1,18 @@
 # L = 100 mm: the two end points (lowest and highest phi_s) of each ratio-3 sub-series
 # (phi_l = 0.2 and phi_l = 0.55 of ratio3.yaml), binary, random start, Gamma = 25.
 # Four times the spheres of L = 50 mm (e.g. (0.2, 1.4): 283 + 17825).
+#
+# First look (issue 12, item 5): 10 s each, one seed, on the skip path, sampled as the seeds
+# series is (0.1 s between frames from 1 s, 1 s windows), so that the windows compare with the
+# three L = 50 mm seeds of the same points over the same span (long_runs.py bank --windows-only,
+# then states; docs/reproduction.md, finding 6).
 description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points"
+defaults:
+  t_end: 10
+  t_sample: 1.0
+  sample_every: 250000     # 0.1 s between samples and dump frames
+  checkpoint_every: 2500000  # 1 s
+  free_flight: skip
 points:
   - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, L: 0.1}
   - {phi_large: 0.2,  phi_small: 1.4,  d_small: 0.001, L: 0.1}
