@@ -87,6 +87,18 @@ class RunState(collections.namedtuple("RunState", "steps time dt outputs_from t_
         """Where the run's dump starts: its outputs' start or the sampling start, the later."""
         return max(self.outputs_from, self.t_sample)
 
+    @property
+    def reach(self):
+        """The time the run has reached, for comparing with times in seconds: a run of t_end
+        takes round(t_end / dt) steps, so where dt does not divide t_end (--dt auto) it ends up to
+        half a step before or after t_end. Half a step is added: a run of 10 s at dt = 3.283e-7 s
+        (9.99999994 s) has reached 10 s, and holds the window 9-10 s."""
+        return self.time + 0.5 * self.dt
+
+    def ends_at(self, t):
+        """Whether the run's last step is the step nearest to time t."""
+        return abs(self.time - t) <= 0.5 * self.dt
+
 
 def whole_windows(t_from, t_to, width):
     """The indices k of the windows [k W, (k + 1) W) that lie wholly inside [t_from, t_to]."""
@@ -212,7 +224,7 @@ def bank_windows(folder, point, args, rows, have, state):
     """Analyses the run's windows [k W, (k + 1) W) that lie wholly in its dump (from the start of
     its outputs and t_sample on, up to its checkpoint) and are not yet banked; appends them to rows."""
     dt = state.dt
-    todo = [(k * args.window, (k + 1) * args.window) for k in whole_windows(state.dump_from, state.time, args.window)
+    todo = [(k * args.window, (k + 1) * args.window) for k in whole_windows(state.dump_from, state.reach, args.window)
             if (point, round(k * args.window, 6)) not in have]
     dump = os.path.join(folder, "dump.lammpstrj")
     if not todo or not os.path.exists(dump):
@@ -343,7 +355,7 @@ def adopt(args):
                              + ": not the same run, so the workflow would start it afresh")
         mine = [r for r in src_rows if r["point"] == point]
         width = next(iter(widths)) if widths else None
-        missing = [k * width for k in whole_windows(state.t_sample, state.time, width)
+        missing = [k * width for k in whole_windows(state.t_sample, state.reach, width)
                    if not any(abs(float(r["t0"]) - k * width) < 1e-6 for r in mine)] if width else [None]
         if missing:
             raise SystemExit(f"long_runs.py: {args.from_series} has not banked every window of {point} up to its "
@@ -776,7 +788,7 @@ def runs_covering(args, t_from, t_to):
             state = run_state(folder) if m else None
             if state is None or not os.path.exists(os.path.join(folder, "dump.lammpstrj")):
                 continue
-            if state.dump_from > t_from + 1e-9 or state.time < t_to - 1e-9:
+            if state.dump_from > t_from + 1e-9 or state.reach < t_to - 1e-9:
                 print(f"{series}/{point}: its dump covers {state.dump_from:g}-{state.time:g} s, "
                       f"not {t_from:g}-{t_to:g} s; left out")
                 continue
@@ -788,7 +800,7 @@ def runs_covering(args, t_from, t_to):
                 print(f"{series}/{point}: the same run as {first}/{point}, which covers {t_from:g}-{t_to:g} s; counted once")
                 continue
             counted[point] = series
-            out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=abs(state.time - t_to) < 1e-9)
+            out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=state.ends_at(t_to))
             found.append((float(m.group(1)), float(m.group(2)), series, point, folder, state, out))
     return found
 
@@ -857,7 +869,7 @@ def snapshots(args):
     t_from, t_to = args.t_from, args.t_to
     runs = []
     for r in runs_covering(args, t_from, t_to):
-        if abs(r[5].time - t_to) > 1e-9:
+        if not r[5].ends_at(t_to):
             print(f"{r[2]}/{r[3]}: its dump ends at {r[5].time:g} s, not at {t_to:g} s; left out")
         else:
             runs.append(r)

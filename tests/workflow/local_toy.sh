@@ -150,6 +150,22 @@ check "[ $rc -ne 0 ] && grep -q 'Start it from the repository root' '$T/inside.o
 #    into another work directory without its outputs, a still longer t_end continues it with
 #    fresh outputs, and the frames it writes are exactly those of one uninterrupted run.
 LR=(/usr/bin/python3 "$SRC/scripts/long_runs.py")
+# A run of t_end takes round(t_end / dt) steps: with --dt auto (3.283e-7 s) a 10 s run ends at
+# 9.99999994 s and must still count as having reached 10 s: its last window 9-10 s is banked, and
+# it ends at 10 s for snapshots and rdf
+check "/usr/bin/python3 - '$SRC/scripts' <<'PYEOF'
+import sys
+sys.path.insert(0, sys.argv[1])
+import long_runs as lr
+dt = 3.283e-7
+steps = round(10 / dt)
+s = lr.RunState(steps, steps * dt, dt, 0.0, 1.0)
+assert s.time < 10 and s.reach >= 10, (s.time, s.reach)
+assert list(lr.whole_windows(s.dump_from, s.reach, 1.0)) == list(range(1, 10)), list(lr.whole_windows(s.dump_from, s.reach, 1.0))
+assert s.ends_at(10) and not s.ends_at(10 - dt), s
+mid = lr.RunState(steps - 1, (steps - 1) * dt, dt, 0.0, 1.0)  # one step short: 9-10 s not yet whole
+assert list(lr.whole_windows(mid.dump_from, mid.reach, 1.0)) == list(range(1, 9)), list(lr.whole_windows(mid.dump_from, mid.reach, 1.0))
+PYEOF" "a run whose dt does not divide t_end is not taken to reach t_end"
 toy_t_end() { echo "profiles={toy: {overrides: {L: 0.02, t_end: $1, t_sample: 0.001, sample_every: 1000, checkpoint_every: 2000}}}"; }
 p=pl0.2_ps0.8
 SM_EXTRA=$(toy_t_end 0.004) sm "$T/e" runs_toy2 > "$T/e1.out" 2>&1
