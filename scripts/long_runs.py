@@ -671,7 +671,9 @@ def states(args):
     return 0
 
 
-COMPARE_KEYS = (("psi6", "Psi6", 3), ("g_contact", "contact peak of g(R)", 2),
+# global Psi6 and the S(k) peak depend on the number of spheres (1/sqrt(N) for no order; the max of
+# S over a finer k grid), local Psi6 (mean |psi6| per sphere) does not: the one to compare across L
+COMPARE_KEYS = (("psi6", "Psi6", 3), ("psi6_local", "local Psi6", 3), ("g_contact", "contact peak of g(R)", 2),
                 ("ll_contacts", "large-large contacts per large sphere", 3), ("S_max", "S(k) peak", 1))
 
 
@@ -715,7 +717,7 @@ def compare(args):
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
         w.writerows(rows)
-    fig, axes = plt.subplots(1, len(COMPARE_KEYS), figsize=(16, 3.8))
+    fig, axes = plt.subplots(1, len(COMPARE_KEYS), figsize=(20, 3.8))
     for ax, (key, title, _) in zip(axes, COMPARE_KEYS):
         for k, phi_l in enumerate(sorted({r["phi_l"] for r in rows})):
             sel = sorted((r for r in rows if r["phi_l"] == phi_l), key=lambda r: r["phi_s"])
