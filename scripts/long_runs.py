@@ -257,7 +257,13 @@ def bank(args):
                          f"--window {args.window:g} would mix widths")
     have = {(r["point"], round(float(r["t0"]), 6)) for r in rows}
     failed = []
-    for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+    on_disk = sorted(os.listdir(runs)) if os.path.isdir(runs) else []
+    unknown = sorted(set(args.points or []) - set(on_disk))
+    if unknown:
+        raise SystemExit(f"long_runs.py: no run {', '.join(unknown)} under {runs}")
+    for point in on_disk:
+        if args.points and point not in args.points:
+            continue
         folder = os.path.join(runs, point)
         try:
             state = run_state(folder)
@@ -927,7 +933,7 @@ def main(argv=None):
                     help="bank: keep the windows only, not the state (runs that finished and will not be continued)")
     ap.add_argument("--every", type=int, default=4, help="table: every n-th window from the first (and the last)")
     ap.add_argument("--from-series", help="adopt: the series whose runs (on disk, windows banked) become points of --series")
-    ap.add_argument("--points", nargs="+", help="adopt: the points to adopt")
+    ap.add_argument("--points", nargs="+", help="adopt: the points to adopt; bank: only these points (default: all on disk)")
     ap.add_argument("--series-dir", default=os.path.join(REPO, "workflow", "series"), help="adopt: the series files")
     ap.add_argument("--config", default=os.path.join(REPO, "workflow", "config.yaml"),
                     help="adopt: the workflow's configuration (its defaults and profiles)")

@@ -186,6 +186,12 @@ check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a sec
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_w/toy2/windows.csv') -eq 5 ] && [ ! -e '$T/store_w/toy2/checkpoints' ]" \
   "bank --windows-only (rc $rc): $(tail -3 "$T/bank_w.out")"
+# bank --points: only the points named (the other toy2 point, pl0.55_ps0.6, is left alone); an unknown one is refused
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --window 0.001 --windows-only --points pl0.2_ps0.8 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_p.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_p/toy2/windows.csv') -eq 5 ] && ! grep -q '^pl0.55_ps0.6,' '$T/store_p/toy2/windows.csv'" \
+  "bank --points banked other points (rc $rc): $(tail -3 "$T/bank_p.out")"
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --window 0.001 --windows-only --points pl0.2_ps0.9 > "$T/bank_p2.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'no run pl0.2_ps0.9' '$T/bank_p2.out'" "bank --points accepted a point that has no run (rc $rc)"
 # states pools seeds across series over a span: two "seeds" of pl0.2_ps0.8 made from the banked
 # windows (the second one's Psi6 raised by 0.1) give the mean of both and a seed error of 0.05
 mkdir -p "$T/st/seedA" "$T/st/seedB"
