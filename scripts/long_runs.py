@@ -567,6 +567,17 @@ STATE_KEYS = ("psi6", "psi6_null_p95", "psi6_local", "S_max", "g_contact", "g_ou
 POINT_NAME = re.compile(r"^pl([0-9.]+)_ps([0-9.]+)(?:_s\d+)?$")
 
 
+def against_phi_s(fig, axes, titles, t_from, t_to, suptitle, path, legend_size):
+    """Labels panels drawn against phi_s with their titles and the span, and saves the figure."""
+    for ax, title in zip(axes, titles):
+        ax.set_xlabel("phi_s")
+        ax.set_title(f"{title}, {t_from:g}-{t_to:g} s", fontsize=10)
+    axes[0].legend(fontsize=legend_size)
+    fig.suptitle(suptitle, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def pool_states(store, series_list, t_from, t_to):
     """Rows of (phi_l, phi_s, seeds, series, <key>, <key>_err, <key>_n for STATE_KEYS): per state
     point of the series, each seed's mean over its windows inside [t_from, t_to], then the mean
@@ -659,13 +670,8 @@ def states(args):
             if key == "psi6":
                 ax.plot(xs, [r["psi6_null_p95"] for r in sel], "--", lw=0.9, color=line[0].get_color(),
                         label=f"phi_l = {phi_l:g}, patch null p95")
-    for ax, title in zip(axes, ("global Psi6", "contact peak of g(R)", "large-large contacts per large sphere")):
-        ax.set_xlabel("phi_s")
-        ax.set_title(f"{title}, {t_from:g}-{t_to:g} s", fontsize=10)
-    axes[0].legend(fontsize=7)
-    fig.suptitle(f"{', '.join(args.series)}: mean over seeds, bars = seed error (standard error over seeds)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(base + ".png", dpi=110)
+    against_phi_s(fig, axes, ("global Psi6", "contact peak of g(R)", "large-large contacts per large sphere"), t_from, t_to,
+                  f"{', '.join(args.series)}: mean over seeds, bars = seed error (standard error over seeds)", base + ".png", 7)
     pm = lambda r, k, d=3: f"{r[k]:.{d}f}" + ("" if math.isnan(r[k + "_err"]) else f" +- {r[k + '_err']:.{d}f}")
     print(f"{t_from:g}-{t_to:g} s, mean over seeds +- seed error")
     print("| (phi_l, phi_s) | seeds | Psi6 | Psi6 null p95 | contact peak of g(R) | l-l contacts per large sphere | S(k) peak |")
@@ -733,12 +739,8 @@ def compare(args):
             ax.plot(xs, [r[key] for r in sel], "s", color=f"C{k}", label=f"{'+'.join(args.series)}, phi_l = {phi_l:g}")
             if key == "psi6":
                 ax.plot(xs, [r["psi6_null_p95"] for r in sel], "_", ms=14, color=f"C{k}", label=f"{'+'.join(args.series)} patch null p95")
-        ax.set_xlabel("phi_s")
-        ax.set_title(f"{title}, {t_from:g}-{t_to:g} s", fontsize=10)
-    axes[0].legend(fontsize=6)
-    fig.suptitle(f"{', '.join(args.series)} (squares) against {', '.join(args.against)} (circles: mean over seeds)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(base + ".png", dpi=110)
+    against_phi_s(fig, axes, [title for _, title, _ in COMPARE_KEYS], t_from, t_to,
+                  f"{', '.join(args.series)} (squares) against {', '.join(args.against)} (circles: mean over seeds)", base + ".png", 6)
     print(f"{', '.join(args.series)} against {', '.join(args.against)}, {t_from:g}-{t_to:g} s: value / reference "
           f"(mean over its seeds +- s.d. of one run), ratio, z")
     print("| (phi_l, phi_s) | seeds | " + " | ".join(title for _, title, _ in COMPARE_KEYS) + " |")
