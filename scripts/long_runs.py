@@ -17,8 +17,8 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
     python3 scripts/long_runs.py snapshots --series seeds --from 28 --to 30 --analyse ...  # last frames, S(k) maps
     python3 scripts/long_runs.py adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1 ...
-    python3 scripts/long_runs.py compare --series L100 --against seeds --from 5 --to 10   # same state as the seeds?
                                                                 # a finished run goes on in another series
+    python3 scripts/long_runs.py compare --series L100 --against seeds --from 5 --to 10   # same state as the seeds?
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -753,25 +753,25 @@ def compare(args):
     # g(R) of both where the dumps are here: the reference's mean over seeds with the band of one
     # run's scatter, and the test's runs
     curves = {}
+    compared = {(r["phi_l"], r["phi_s"]) for r in rows}
     for which, series in (("test", args.series), ("ref", args.against)):
         sub = argparse.Namespace(**{**vars(args), "series": series})
-        for phi_l, phi_s, _, point, _, _, out in runs_covering(sub, t_from, t_to):
-            if any((r["phi_l"], r["phi_s"]) == (phi_l, phi_s) for r in rows):
-                d = rp.read_csv(os.path.join(out, "rdf.csv"))
-                curves.setdefault((phi_l, phi_s), {}).setdefault(which, []).append((d["r_over_d"], d["g"]))
+        for phi_l, phi_s, _, point, _, _, out in runs_covering(sub, t_from, t_to, compared):
+            d = rp.read_csv(os.path.join(out, "rdf.csv"))
+            curves.setdefault((phi_l, phi_s), {}).setdefault(which, []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
     both = {k: v for k, v in sorted(curves.items()) if len(v.get("ref", [])) >= 2 and v.get("test")}
     if not both:
         print("g(R): the dumps of both series over the span are not here; no g(R) figure")
         return 0
     fig, axes = plt.subplots(1, len(both), figsize=(4.6 * len(both), 3.6), squeeze=False)
     for ax, ((phi_l, phi_s), v) in zip(axes[0], both.items()):
-        r = v["ref"][0][0]
-        g = np.array([c[1] for c in v["ref"] if len(c[0]) == len(r)])
-        mean, sd = g.mean(axis=0), g.std(axis=0, ddof=1)
-        ax.plot(r, mean, color="C0", lw=1.2, label=f"{'+'.join(args.against)} ({len(g)} seeds)")
+        r, g = curves_on_one_grid(v["ref"] + v["test"], (phi_l, phi_s))
+        ref, test = g[:len(v["ref"])], g[len(v["ref"]):]
+        mean, sd = ref.mean(axis=0), ref.std(axis=0, ddof=1)
+        ax.plot(r, mean, color="C0", lw=1.2, label=f"{'+'.join(args.against)} ({len(ref)} seeds)")
         ax.fill_between(r, mean - sd, mean + sd, color="C0", alpha=0.25, lw=0)
-        for i, (rt, gt) in enumerate(v["test"]):
-            ax.plot(rt, gt, color="C3", lw=1.0, label=f"{'+'.join(args.series)}" if i == 0 else None)
+        for i, gt in enumerate(test):
+            ax.plot(r, gt, color="C3", lw=1.0, label=f"{'+'.join(args.series)}" if i == 0 else None)
         ax.axhline(1.0, color="0.5", lw=0.6)
         ax.set_xlim(0, 6)
         ax.set_xlabel("R / d_l")
@@ -785,16 +785,28 @@ def compare(args):
     return 0
 
 
-def runs_covering(args, t_from, t_to):
+def curves_on_one_grid(curves, state):
+    """(R grid, array of g, one row per run) of the (name, R, g) curves of one state point; runs
+    whose g(R) lie on different R grids stop the command."""
+    r = curves[0][1]
+    if any(len(c[1]) != len(r) or not np.allclose(c[1], r) for c in curves):
+        raise SystemExit(f"long_runs.py: the runs of ({state[0]:g}, {state[1]:g}) have g(R) on different R grids")
+    return r, np.array([c[2] for c in curves])
+
+
+def runs_covering(args, t_from, t_to, states=None):
     """The runs of the series still on disk whose dump covers [t_from, t_to], one per point name,
     as (phi_l, phi_s, series, point, folder, RunState, window analysis folder); names those left
-    out. A point in two series (adopt) is one run where both give it the same options, and two
-    runs under one name (other options) stop the command."""
+    out. Only the state points in `states` ({(phi_l, phi_s)}), where given: the others' windows are
+    not analysed. A point in two series (adopt) is one run where both give it the same options,
+    and two runs under one name (other options) stop the command."""
     found, counted = [], {}
     for series in dict.fromkeys(args.series):  # a series named twice counts once
         runs = os.path.join(args.runs, series)
         for point in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
             folder, m = os.path.join(runs, point), POINT_NAME.match(point)
+            if m and states is not None and (float(m.group(1)), float(m.group(2))) not in states:
+                continue
             state = run_state(folder) if m else None
             if state is None or not os.path.exists(os.path.join(folder, "dump.lammpstrj")):
                 continue
@@ -837,10 +849,7 @@ def rdf(args):
         w = csv.writer(f)
         w.writerow(["phi_l", "phi_s", "seeds", "r_over_d", "g", "g_err"])
         for (phi_l, phi_s), cs in sorted(curves.items()):
-            r = cs[0][1]
-            if any(len(c[1]) != len(r) or not np.allclose(c[1], r) for c in cs):
-                raise SystemExit(f"long_runs.py: the runs of ({phi_l:g}, {phi_s:g}) have g(R) on different R grids")
-            g = np.array([c[2] for c in cs])
+            r, g = curves_on_one_grid(cs, (phi_l, phi_s))
             mean = g.mean(axis=0)
             err = g.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else np.full_like(mean, np.nan)
             pooled[(phi_l, phi_s)] = (r, mean, err, len(cs))
@@ -925,9 +934,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots",
                                         "compare"))
-    ap.add_argument("--series", required=True, nargs="+", help="one series; states and rdf take several")
-    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots: start of the span [s]")
-    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots: end of the span [s]")
+    ap.add_argument("--series", required=True, nargs="+", help="one series; states, rdf, snapshots and compare take several")
+    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots, compare: start of the span [s]")
+    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots, compare: end of the span [s]")
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
