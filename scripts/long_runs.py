@@ -11,7 +11,8 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py bank --series finding2 --analyse BUILD/.../structure_analysis
     python3 scripts/long_runs.py bank --series seeds --windows-only ...  # finished runs: their windows, no state
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
-    python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6 and g(R) peak against time
+    python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6, g(R) peak, contacts against time
+    python3 scripts/long_runs.py plot --series bidisperse_separated --against bidisperse  # two starts, one figure
     python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
     python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
@@ -41,6 +42,7 @@ starts after it): let the runs end on a whole window, as a t_end in whole second
 """
 import argparse
 import collections
+import itertools
 import csv
 import json
 import math
@@ -103,6 +105,14 @@ class RunState(collections.namedtuple("RunState", "steps time dt outputs_from t_
 def whole_windows(t_from, t_to, width):
     """The indices k of the windows [k W, (k + 1) W) that lie wholly inside [t_from, t_to]."""
     return range(math.ceil(t_from / width - 1e-9), math.floor(t_to / width + 1e-9))
+
+
+def analysis_program(path):
+    """The structure_analysis program (--analyse), checked before a window is analysed with it."""
+    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+        raise SystemExit(f"long_runs.py: --analyse {path}: no such program; build it (cmake --build BUILD "
+                         f"--target structure_analysis) and give its path with --analyse")
+    return path
 
 
 def run_state(folder):
@@ -232,7 +242,7 @@ def bank_windows(folder, point, args, rows, have, state):
     files, ll = split_windows(dump, dt, todo, os.path.join(folder, "windows", "frames"))
     series = os.path.join(folder, "series.csv")
     for t0, t1 in todo:
-        out = rp.window_analysis(folder, args.analyse, dt, t0, t1, dump=files[(t0, t1)])
+        out = rp.window_analysis(folder, analysis_program(args.analyse), dt, t0, t1, dump=files[(t0, t1)])
         os.remove(files[(t0, t1)])
         a = rp.load_json(os.path.join(out, "summary.json"))
         rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
@@ -495,46 +505,81 @@ def seed_band(seeds, key):
     return mid, mean, err
 
 
+PLOT_ROWS = (("psi6", "Psi6 (dashed: patch null p95)"), ("g_contact", "contact peak of g(R)"),
+             ("ll_contacts", "large-large contacts per large sphere"))
+
+
+AGAINST_COLOURS = ("0.5", "#c08a4a", "#8a7fc0")  # muted: grey, brown, violet
+
+
+def by_state_point(rows):
+    """Windows grouped by state point (the point name without its _s<seed>), then by run."""
+    groups = {}
+    for r in rows:
+        groups.setdefault(re.sub(r"_s\d+$", "", r["point"]), {}).setdefault(r["point"], []).append(r)
+    return groups
+
+
 def plot(args):
-    """Psi6 and the contact peak of g(R) against time, one panel per state point, a line per seed,
-    the patch null's 95th percentile dashed, and the mean over seeds with its standard error
-    (the scatter between seeds) in black and grey: <store>/<series>/windows.png."""
+    """Psi6, the contact peak of g(R) and the large-large contacts against time, one column per
+    state point, a line per seed, the patch null's 95th percentile dashed, and the mean over seeds
+    with its standard error (the scatter between seeds) in black and grey: <store>/<series>/
+    windows.png. With --against, the runs of the same state points in those series (e.g. the
+    random start against the separated one) are drawn thin, in grey, brown, violet, and the figure is
+    <store>/<series>/windows_vs_<against>.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = banked_windows(args)
     if not rows:
         return 0
-    groups = {}
-    for r in rows:
-        groups.setdefault(re.sub(r"_s\d+$", "", r["point"]), {}).setdefault(r["point"], []).append(r)
-    fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6), squeeze=False, sharex=True)
+    groups = by_state_point(rows)
+    others = []
+    for series in args.against or []:
+        other = read_windows(os.path.join(args.store, series, "windows.csv"))
+        if not other:
+            raise SystemExit(f"long_runs.py: no banked windows of {series} (--against)")
+        others.append((series, by_state_point(other)))
+    if others and not any(g in o for g in groups for _, o in others):
+        raise SystemExit(f"long_runs.py: {', '.join(s for s, _ in others)} share no state point with {args.series}")
+
+    def mids(rs):
+        return [0.5 * (float(r["t0"]) + float(r["t1"])) for r in rs]
+
+    def values(rs, key):
+        return [float(r[key]) if r.get(key) not in (None, "") else float("nan") for r in rs]
+
+    fig, axes = plt.subplots(len(PLOT_ROWS), len(groups), figsize=(4.2 * len(groups), 8.5), squeeze=False, sharex="col")
     for c, (g, seeds) in enumerate(sorted(groups.items())):
+        for (series, other), colour in zip(others, itertools.cycle(AGAINST_COLOURS)):
+            for n, (point, rs) in enumerate(sorted(other.get(g, {}).items())):
+                rs = sorted(rs, key=lambda r: float(r["t0"]))
+                for row, (key, _) in enumerate(PLOT_ROWS):
+                    axes[row][c].plot(mids(rs), values(rs, key), "-", color=colour, lw=1.0,
+                                      label=series if row == 0 and n == 0 else None)
         for point, rs in sorted(seeds.items()):
             rs = sorted(rs, key=lambda r: float(r["t0"]))
-            mid = [0.5 * (float(r["t0"]) + float(r["t1"])) for r in rs]
             seed = re.search(r"_s(\d+)$", point)
-            label = f"seed {seed.group(1)}" if seed else point
-            line, = axes[0][c].plot(mid, [float(r["psi6"]) for r in rs], "o-", ms=3, label=label)
-            null = [float(r["psi6_null_p95"]) if r.get("psi6_null_p95") else float("nan") for r in rs]
-            axes[0][c].plot(mid, null, "--", color=line.get_color(), lw=0.8)
-            axes[1][c].plot(mid, [float(r["g_contact"]) for r in rs], "o-", ms=3, color=line.get_color())
-        for row, key in ((0, "psi6"), (1, "g_contact")):
+            label = f"seed {seed.group(1)}" if seed else (args.series if others else point)
+            line, = axes[0][c].plot(mids(rs), values(rs, "psi6"), "o-", ms=3, label=label)
+            axes[0][c].plot(mids(rs), values(rs, "psi6_null_p95"), "--", color=line.get_color(), lw=0.8)
+            for row, (key, _) in enumerate(PLOT_ROWS[1:], start=1):
+                axes[row][c].plot(mids(rs), values(rs, key), "o-", ms=3, color=line.get_color())
+        for row, (key, _) in enumerate(PLOT_ROWS):
             bm, bv, be = seed_band(seeds, key)
             if bm:
                 lo, hi = [v - e for v, e in zip(bv, be)], [v + e for v, e in zip(bv, be)]
                 axes[row][c].fill_between(bm, lo, hi, color="0.6", alpha=0.5, lw=0)
                 axes[row][c].plot(bm, bv, "k-", lw=1.8, label=f"mean of {len(seeds)} seeds +- seed error" if row == 0 else None)
-        for t in args.mark or []:
-            for row in (0, 1):
+            for t in args.mark or []:
                 axes[row][c].axvline(t, color="k", ls=":", lw=1)
+            axes[row][c].set_ylabel(PLOT_ROWS[row][1])
         axes[0][c].set_title(g + (f" (dotted: {', '.join(f'{t:g}' for t in args.mark)} s)" if args.mark else ""))
-        axes[0][c].set_ylabel("Psi6 (dashed: patch null p95)")
-        axes[1][c].set_ylabel("contact peak of g(R)")
-        axes[1][c].set_xlabel("t [s] (window centre)")
+        axes[-1][c].set_xlabel("t [s] (window centre)")
         axes[0][c].legend(fontsize=8)
     fig.tight_layout()
-    out = os.path.join(args.store, args.series, "windows.png")
+    name = "windows.png" if not others else f"windows_vs_{'_'.join(s for s, _ in others)}.png"
+    out = os.path.join(args.store, args.series, name)
     fig.savefig(out, dpi=110)
     print(f"wrote {out}")
     return 0
@@ -614,7 +659,7 @@ def pool_states(store, series_list, t_from, t_to):
         raise SystemExit(f"long_runs.py: the windows of {', '.join(series_list)} have different widths "
                          f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled")
     if not groups:
-        raise SystemExit(f"no banked windows of {', '.join(series_list)}")
+        raise SystemExit(f"long_runs.py: no banked windows of {', '.join(series_list)}")
     (width,) = widths
     need = len(whole_windows(t_from, t_to, width))
     out_rows = []
@@ -752,13 +797,18 @@ def compare(args):
     print(f"wrote {base}.csv, {base}.png")
     # g(R) of both where the dumps are here: the reference's mean over seeds with the band of one
     # run's scatter, and the test's runs
+    # (the reference first: where its dumps are gone, the test's windows are not analysed for nothing)
     curves = {}
     compared = {(r["phi_l"], r["phi_s"]) for r in rows}
-    for which, series in (("test", args.series), ("ref", args.against)):
+    for which, series in (("ref", args.against), ("test", args.series)):
         sub = argparse.Namespace(**{**vars(args), "series": series})
         for phi_l, phi_s, _, point, _, _, out in runs_covering(sub, t_from, t_to, compared):
             d = rp.read_csv(os.path.join(out, "rdf.csv"))
             curves.setdefault((phi_l, phi_s), {}).setdefault(which, []).append((f"{series}/{point}", d["r_over_d"], d["g"]))
+        if which == "ref":
+            compared = {k for k, v in curves.items() if len(v.get("ref", [])) >= 2}
+            if not compared:
+                break
     both = {k: v for k, v in sorted(curves.items()) if len(v.get("ref", [])) >= 2 and v.get("test")}
     if not both:
         print("g(R): the dumps of both series over the span are not here; no g(R) figure")
@@ -822,7 +872,7 @@ def runs_covering(args, t_from, t_to, states=None):
                 print(f"{series}/{point}: the same run as {first}/{point}, which covers {t_from:g}-{t_to:g} s; counted once")
                 continue
             counted[point] = series
-            out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=state.ends_at(t_to))
+            out = rp.window_analysis(folder, analysis_program(args.analyse), state.dt, t_from, t_to, last=state.ends_at(t_to))
             found.append((float(m.group(1)), float(m.group(2)), series, point, folder, state, out))
     return found
 
@@ -949,7 +999,8 @@ def main(argv=None):
     ap.add_argument("--config", default=os.path.join(REPO, "workflow", "config.yaml"),
                     help="adopt: the workflow's configuration (its defaults and profiles)")
     ap.add_argument("--profile", help="adopt: the workflow profile the runs ran under (e.g. toy)")
-    ap.add_argument("--against", nargs="+", help="compare: the reference series (two or more seeds per state point)")
+    ap.add_argument("--against", nargs="+", help="compare: the reference series (two or more seeds per state point); "
+                    "plot: series whose runs of the same state points are drawn beside")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:
@@ -965,6 +1016,8 @@ def main(argv=None):
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]
+    if args.against and (args.command != "plot" or args.series in args.against):
+        ap.error("--against is for compare and plot, and names series other than --series")
     if args.command == "adopt" and (not args.from_series or not args.points or args.from_series == args.series):
         ap.error("adopt needs --from-series (another series than --series) and --points")
     return {"bank": bank, "restore": restore, "adopt": adopt, "status": status, "plot": plot, "table": table}[args.command](args)

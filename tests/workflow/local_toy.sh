@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:8 bidisperse:8 bidisperse_separated:10 gamma250:8 L100:4 convention:2; do
+for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:8 L100:4 convention:2; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -243,6 +243,14 @@ assert abs(float(c['g_contact_ratio']) - 1) < 1e-9 and float(c['g_contact_ref_sd
 PYEOF" "compare one run against two seeds (rc $rc): $(tail -5 "$T/compare.out")"
 "${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
+# plot --against: the runs of the same state point in other series drawn beside (separated start
+# against random start); a series against itself, or one with no banked windows, is refused
+"${LR[@]}" plot --series single --against seedA seedB --store "$T/st" > "$T/plot.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/st/single/windows_vs_seedA_seedB.png' ]" "plot --against two series (rc $rc): $(tail -3 "$T/plot.out")"
+"${LR[@]}" plot --series single --against single --store "$T/st" > "$T/plot_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'names series other than --series' '$T/plot_bad.out'" "plot accepted a series against itself (rc $rc)"
+"${LR[@]}" plot --series single --against nosuch --store "$T/st" > "$T/plot_none.out" 2>&1; rc=$?
+check "[ $rc -ne 0 ] && grep -q 'no banked windows of nosuch' '$T/plot_none.out'" "plot --against a series without windows (rc $rc)"
 # rdf: g(R) over a span of the runs' dumps, per state point (one seed each here): the pooled curve
 # is the run's own g(R) over that span; a span beyond the dumps is refused
 "${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf.out" 2>&1; rc=$?
@@ -257,6 +265,8 @@ assert max(own) > 0
 PYEOF" "rdf over 0.002-0.004 s (rc $rc): $(tail -3 "$T/rdf.out")"
 "${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 5 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'left out' '$T/rdf_bad.out'" "rdf accepted a span beyond the dumps (rc $rc): $(tail -2 "$T/rdf_bad.out")"
+"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$T/no_such_program" > "$T/rdf_noprog.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'no_such_program: no such program' '$T/rdf_noprog.out' && ! grep -q Traceback '$T/rdf_noprog.out'" "rdf without its analysis program (rc $rc): $(tail -2 "$T/rdf_noprog.out")"
 # snapshots: the last frame and the S(k) map over the span of every run whose dump ends there
 "${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q '(2 runs, 2 state points)' '$T/snap.out' && [ -s '$T/st/snapshots_toy2_0.006s.png' ] && [ -s '$T/st/sk_maps_toy2_0.004-0.006s.png' ]" \
