@@ -13,9 +13,9 @@ points:
   - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
   - {phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
   - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
-  - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
-  - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
+  - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 45}
+  - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 45}
 # A second seed (its own placement of both species) at the two points where the binary mixture
 # orders by 20-40 s: does the bidisperse mixture stay disordered in both seeds?
-  - {name: pl0.55_ps0.7_s2, phi_large: 0.55, phi_small: 0.7, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
-  - {name: pl0.55_ps0.8_s2, phi_large: 0.55, phi_small: 0.8, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.55_ps0.7_s2, phi_large: 0.55, phi_small: 0.7, d_small: 0.001, size_spread: 0.1, init: random, t_end: 45, seed: 2}
+  - {name: pl0.55_ps0.8_s2, phi_large: 0.55, phi_small: 0.8, d_small: 0.001, size_spread: 0.1, init: random, t_end: 45, seed: 2}
