@@ -107,14 +107,6 @@ def whole_windows(t_from, t_to, width):
     return range(math.ceil(t_from / width - 1e-9), math.floor(t_to / width + 1e-9))
 
 
-def analysis_program(path):
-    """The structure_analysis program (--analyse), checked before a window is analysed with it."""
-    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-        raise SystemExit(f"long_runs.py: --analyse {path}: no such program; build it (cmake --build BUILD "
-                         f"--target structure_analysis) and give its path with --analyse")
-    return path
-
-
 def run_state(folder):
     """The RunState of the run in folder, from its checkpoint and config.json (both always
     current, unlike a summary after a hard kill), or None."""
@@ -242,7 +234,7 @@ def bank_windows(folder, point, args, rows, have, state):
     files, ll = split_windows(dump, dt, todo, os.path.join(folder, "windows", "frames"))
     series = os.path.join(folder, "series.csv")
     for t0, t1 in todo:
-        out = rp.window_analysis(folder, analysis_program(args.analyse), dt, t0, t1, dump=files[(t0, t1)])
+        out = rp.window_analysis(folder, args.analyse, dt, t0, t1, dump=files[(t0, t1)])
         os.remove(files[(t0, t1)])
         a = rp.load_json(os.path.join(out, "summary.json"))
         rec = {"point": point, "t0": f"{t0:g}", "t1": f"{t1:g}", "frames": a.get("frames", ""),
@@ -565,7 +557,7 @@ def plot(args):
             axes[0][c].plot(mids(rs), values(rs, "psi6_null_p95"), "--", color=line.get_color(), lw=0.8)
             for row, (key, _) in enumerate(PLOT_ROWS[1:], start=1):
                 axes[row][c].plot(mids(rs), values(rs, key), "o-", ms=3, color=line.get_color())
-        for row, (key, _) in enumerate(PLOT_ROWS):
+        for row, (key, label) in enumerate(PLOT_ROWS):
             bm, bv, be = seed_band(seeds, key)
             if bm:
                 lo, hi = [v - e for v, e in zip(bv, be)], [v + e for v, e in zip(bv, be)]
@@ -573,7 +565,7 @@ def plot(args):
                 axes[row][c].plot(bm, bv, "k-", lw=1.8, label=f"mean of {len(seeds)} seeds +- seed error" if row == 0 else None)
             for t in args.mark or []:
                 axes[row][c].axvline(t, color="k", ls=":", lw=1)
-            axes[row][c].set_ylabel(PLOT_ROWS[row][1])
+            axes[row][c].set_ylabel(label)
         axes[0][c].set_title(g + (f" (dotted: {', '.join(f'{t:g}' for t in args.mark)} s)" if args.mark else ""))
         axes[-1][c].set_xlabel("t [s] (window centre)")
         axes[0][c].legend(fontsize=8)
@@ -872,7 +864,7 @@ def runs_covering(args, t_from, t_to, states=None):
                 print(f"{series}/{point}: the same run as {first}/{point}, which covers {t_from:g}-{t_to:g} s; counted once")
                 continue
             counted[point] = series
-            out = rp.window_analysis(folder, analysis_program(args.analyse), state.dt, t_from, t_to, last=state.ends_at(t_to))
+            out = rp.window_analysis(folder, args.analyse, state.dt, t_from, t_to, last=state.ends_at(t_to))
             found.append((float(m.group(1)), float(m.group(2)), series, point, folder, state, out))
     return found
 

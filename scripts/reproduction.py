@@ -91,11 +91,20 @@ def points_of(runs, series):
     return out
 
 
+def is_program(path):
+    """Whether path is an executable file (the structure_analysis of --analyse)."""
+    return os.path.isfile(path) and os.access(path, os.X_OK)
+
+
 def window_analysis(folder, analyse, dt, t0, t1, last=False, dump=None):
     """structure_analysis of the dump frames with t0 <= t < t1 (t <= t1 if last), cached in
-    windows/; `dump` (default: the run's dump.lammpstrj) may be a file of those frames alone."""
+    windows/; `dump` (default: the run's dump.lammpstrj) may be a file of those frames alone.
+    The program is needed only where the window is not cached; a missing one stops the script."""
     out = os.path.join(folder, "windows", f"t{t0:g}-{t1:g}" + ("-final" if last else ""))
     if not os.path.exists(os.path.join(out, "summary.json")):
+        if not is_program(analyse):
+            raise SystemExit(f"{os.path.basename(sys.argv[0])}: --analyse {analyse}: no such program; build it "
+                             f"(cmake --build BUILD --target structure_analysis) and give its path with --analyse")
         cmd = [analyse, "--type", "1", "--dt", repr(dt), "--from", str(round(t0 / dt)),
                "--to", str(round(t1 / dt) - (0 if last else 1)), "--quiet", "--out", out,
                dump or os.path.join(folder, "dump.lammpstrj")]
@@ -279,7 +288,7 @@ def main(argv=None):
     ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.7", "pl0.55_ps0.8"],
                     help="points of the main series drawn in convergence.png")
     args = ap.parse_args(argv)
-    if not os.access(args.analyse, os.X_OK):
+    if not is_program(args.analyse):
         print(f"reproduction: {args.analyse} is not an executable structure_analysis", file=sys.stderr)
         return 2
     os.makedirs(args.out, exist_ok=True)

@@ -265,7 +265,11 @@ assert max(own) > 0
 PYEOF" "rdf over 0.002-0.004 s (rc $rc): $(tail -3 "$T/rdf.out")"
 "${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 5 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'left out' '$T/rdf_bad.out'" "rdf accepted a span beyond the dumps (rc $rc): $(tail -2 "$T/rdf_bad.out")"
-"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$T/no_such_program" > "$T/rdf_noprog.out" 2>&1; rc=$?
+# the analysis program is needed only for windows not analysed yet: 0.002-0.004 s is cached above,
+# 0.003-0.005 s is not
+"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$T/no_such_program" > "$T/rdf_cached.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ]" "rdf over analysed windows wanted the analysis program (rc $rc): $(tail -2 "$T/rdf_cached.out")"
+"${LR[@]}" rdf --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.003 --to 0.005 --analyse "$T/no_such_program" > "$T/rdf_noprog.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'no_such_program: no such program' '$T/rdf_noprog.out' && ! grep -q Traceback '$T/rdf_noprog.out'" "rdf without its analysis program (rc $rc): $(tail -2 "$T/rdf_noprog.out")"
 # snapshots: the last frame and the S(k) map over the span of every run whose dump ends there
 "${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap.out" 2>&1; rc=$?
