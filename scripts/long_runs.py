@@ -26,8 +26,9 @@ missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-o
 outputs start at the banked step). bank analyses the windows [k W, (k + 1) W) that lie wholly
 in a run's dump and are not yet banked (structure_analysis of the large spheres; large-large
 contacts; the series.csv means), appends them to <store>/<series>/windows.csv and replaces the
-point's banked state with the run's newest checkpoint. status prints, per point, the time
-reached, the windows banked and Psi6 in the last two fifths of the run, and per state point
+point's banked state with the run's newest checkpoint; it records each run's cost (wall time
+since the run started, times its threads) in <store>/<series>/costs.csv. status prints, per point,
+the time reached, the windows banked, Psi6 in the last two fifths of the run and its core-hours, and per state point
 (the seeds of a point pooled, all banked over the same span) whether Psi6 has levelled off: the
 change from the fourth to the fifth fifth, seed by seed, is within its seed error (issue 12's
 criterion). states pools, for each state point of one or more series, every seed's mean over
@@ -63,6 +64,9 @@ import reproduction as rp  # noqa: E402
 BANKED_FILES = ("checkpoint.bin", "config.json", "workflow_args.txt")
 COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95", "S_max", "g_contact", "g_outer",
            "R_outer", "ll_contacts", "T_h_large", "T_z_large", "T_h_small", "contacts_per_particle"]
+# <store>/<series>/costs.csv: per run, what it cost to reach the time banked (issue 12's bookkeeping)
+COST_COLUMNS = ["point", "t_reached", "steps", "particles", "threads", "free_flight", "wall_seconds", "core_hours",
+                "ns_per_particle_step"]
 
 
 CHECKPOINT_MAGIC = b"GRNCKPT2"  # include/granular/io/checkpoint.hpp
@@ -199,6 +203,72 @@ def split_windows(dump, dt, windows, out_dir):
     return files, {w: (float(np.mean(c)) if c else float("nan")) for w, c in counts.items()}
 
 
+def newest_summary(folder):
+    """The path of the run's newest summary (summary.json once finished, summary.partial.json after
+    a pause or Ctrl-C), or None."""
+    paths = [os.path.join(folder, n) for n in ("summary.json", "summary.partial.json")
+             if os.path.exists(os.path.join(folder, n))]
+    return max(paths, key=os.path.getmtime) if paths else None
+
+
+def run_cost(summary):
+    """A run's cost so far, from its summary: vibrated_mixture's wall_seconds counts every part of
+    the run since it started (the checkpoint carries it across --resume, and across sessions
+    through the bank), times the threads it ran on. ns_per_particle_step is that of the run's last
+    part (since its last start)."""
+    wall, threads = float(summary["wall_seconds"]), int(summary.get("threads", 1))
+    n = summary.get("particles", {})
+    n = sum(int(v) for v in n.values()) if isinstance(n, dict) else int(n)
+    return {"t_reached": f"{float(summary['time']):.6g}", "steps": int(summary["steps"]), "particles": n,
+            "threads": threads, "free_flight": (summary.get("free_flight") or {}).get("mode", ""),
+            "wall_seconds": f"{wall:.3f}", "core_hours": f"{wall * threads / 3600:.4g}",
+            "ns_per_particle_step": f"{float(summary.get('ns_per_particle_step', math.nan)):.3g}"}
+
+
+def read_costs(store):
+    path = os.path.join(store, "costs.csv")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return {r["point"]: r for r in csv.DictReader(f)}
+
+
+def bank_cost(folder, point, store):
+    """Records the run's cost to its newest summary in <store>/costs.csv, unless the row there is of
+    a later step (a summary lags its checkpoint only after a hard kill: the row then says how far
+    the cost it gives reaches)."""
+    path = newest_summary(folder)
+    if path is None:
+        return
+    row = dict(run_cost(rp.load_json(path)), point=point)
+    costs = read_costs(store)
+    if point in costs and int(costs[point]["steps"]) > row["steps"]:
+        return
+    costs[point] = row
+    tmp = os.path.join(store, "costs.csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COST_COLUMNS)
+        w.writeheader()
+        for p in sorted(costs):
+            w.writerow({k: costs[p].get(k, "") for k in COST_COLUMNS})
+    os.replace(tmp, os.path.join(store, "costs.csv"))
+
+
+def banked_cost(store, point, costs):
+    """core-hours of a banked run: its row of costs.csv, else the summary inside its banked state
+    (banks made before costs.csv), else None (windows-only banks from before it)."""
+    if point in costs:
+        return float(costs[point]["core_hours"])
+    tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
+    if not os.path.exists(tar_path):
+        return None
+    with tarfile.open(tar_path) as t:
+        try:
+            return float(run_cost(json.load(t.extractfile("summary.partial.json")))["core_hours"])
+        except (KeyError, ValueError):
+            return None
+
+
 def bank_state(folder, point, store, steps, t_now):
     """The run's newest checkpoint (with config.json, workflow_args.txt and its newest summary,
     banked as summary.partial.json) replaces the point's banked state when it is newer. Returns
@@ -213,10 +283,9 @@ def bank_state(folder, point, store, steps, t_now):
             p = os.path.join(folder, name)
             if os.path.exists(p):
                 t.add(p, arcname=name)
-        summaries = [os.path.join(folder, n) for n in ("summary.json", "summary.partial.json")
-                     if os.path.exists(os.path.join(folder, n))]
-        if summaries:
-            t.add(max(summaries, key=os.path.getmtime), arcname="summary.partial.json")
+        summary = newest_summary(folder)
+        if summary is not None:
+            t.add(summary, arcname="summary.partial.json")
     os.replace(tmp, tar_path)
     print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
     return None
@@ -274,6 +343,7 @@ def bank(args):
             if not args.windows_only:
                 bank_state(folder, point, store, state.steps, state.time)  # the state first: it is what the next session needs
             bank_windows(folder, point, args, rows, have, state)
+            bank_cost(folder, point, store)
         except Exception as e:  # one broken point must not cost the others their bank
             failed.append(point)
             print(f"{point}: NOT banked: {e}", file=sys.stderr)
@@ -378,6 +448,7 @@ def adopt(args):
         kept = bank_state(folder, point, store, state.steps, state.time)
         if kept is not None and kept[0] > state.steps:
             print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")
+        bank_cost(folder, point, store)
         new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
         rows += new
         have.update({(point, round(float(r["t0"]), 6)): r for r in new})
@@ -447,12 +518,19 @@ def status(args):
     if not rows:
         return 0
     per = fifths(rows)
-    fmt = lambda v: f"{v:15.3f}" if v is not None else f"{'-':>15s}"
-    print(f"{'point':28s} {'banked [s]':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s}")
-    groups = {}
+    store = os.path.join(args.store, args.series)
+    costs = read_costs(store)
+    fmt = lambda v, w=15: f"{v:{w}.3f}" if v is not None else f"{'-':>{w}s}"
+    print(f"{'point':28s} {'banked [s]':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s} {'core-h':>7s}")
+    groups, spent = {}, []
     for point, v in per.items():
-        print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])}")
+        cost = banked_cost(store, point, costs)
+        spent.append(cost)
+        print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])} {fmt(cost, 7)}")
         groups.setdefault(re.sub(r"_s\d+$", "", point), []).append(v)
+    known = [c for c in spent if c is not None]
+    print(f"\ncore-hours of the {len(known)} runs with a recorded cost: {sum(known):.2f} (each run's wall time since it "
+          f"started, times its threads; {len(spent) - len(known)} without)")
     print("\nstate points, seeds pooled: Psi6 has levelled off when the change from the 4th to the 5th fifth,")
     print("taken seed by seed over the same span, is within its seed error (issue 12's criterion)")
     for g, vs in sorted(groups.items()):

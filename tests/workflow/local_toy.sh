@@ -181,6 +181,18 @@ for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
     assert t0 == [0.001, 0.002, 0.003, 0.004, 0.005], (point, t0)
     assert all(float(r['psi6']) >= 0 and float(r['T_h_small']) > 0 for r in rows)
 PYEOF" "bank of the extended toy points (rc $rc): $(tail -5 "$T/bank.out")"
+# costs.csv: each run's cost to the step banked, from its summary (wall time x threads)
+check "/usr/bin/python3 - '$T/store/toy2/costs.csv' '$T/e/runs/toy2' <<'PYEOF'
+import csv, json, sys
+rows = {r['point']: r for r in csv.DictReader(open(sys.argv[1]))}
+assert sorted(rows) == ['pl0.2_ps0.8', 'pl0.55_ps0.6'], sorted(rows)
+for point, r in rows.items():
+    s = json.load(open(sys.argv[2] + '/' + point + '/summary.json'))
+    assert int(r['steps']) == s['steps'] == 15000 and abs(float(r['t_reached']) - 0.006) < 1e-9, r
+    assert float(r['wall_seconds']) > 0 and abs(float(r['core_hours']) - float(r['wall_seconds']) * int(r['threads']) / 3600) < 1e-4, r
+    assert int(r['particles']) == s['particles']['large'] + s['particles']['small'], r
+PYEOF" "costs.csv after the bank: $(cat "$T/store/toy2/costs.csv" 2>&1)"
+cp "$T/store/toy2/costs.csv" "$T/costs_first.csv"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
 check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
@@ -302,10 +314,18 @@ assert t0 == [0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007], t0
 PYEOF" "bank of the continued point (its outputs from 0.006 s on) (rc $rc): $(tail -3 "$T/bank2.out")"
 "${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --window 0.002 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank3.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'would mix widths' '$T/bank3.out'" "a bank with another window width was not refused (rc $rc)"
+# the continued points' costs count their first parts too: the bank carried wall_seconds across the restore
+check "/usr/bin/python3 - '$T/costs_first.csv' '$T/store/toy2/costs.csv' <<'PYEOF'
+import csv, sys
+first, now = ({r['point']: r for r in csv.DictReader(open(p))} for p in sys.argv[1:3])
+for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
+    a, b = first[point], now[point]
+    assert int(b['steps']) == 20000 and float(b['wall_seconds']) > float(a['wall_seconds']), (a, b)
+PYEOF" "costs.csv after the continuation: $(cat "$T/store/toy2/costs.csv" 2>&1)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore2.out" 2>&1
 check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the bank (step 20000); kept' '$T/restore2.out'" "restore over a run as new as the bank: $(cat "$T/restore2.out")"
 "${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
+check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out' && grep -q 'core-hours of the 2 runs with a recorded cost' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
 # 6b. adopt: a run of one series continued as a point of another (a 30 s seed going on to 100 s
 #     in finding2). Its state and windows are banked under the other series; restored there, the
