@@ -5,6 +5,7 @@ description: "ratio 4, binary, random start, L = 50 mm, Gamma = 25"
 # the shortest contact (0.75 mm spheres: --dt auto gives 3.10e-7 s; docs/accuracy.md); 4e-7 s is that step for 1 mm spheres only.
 defaults:
   dt: auto
+  t_end: 30
 points:
   - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.00075}
   - {phi_large: 0.2,  phi_small: 1.2, d_small: 0.00075}
