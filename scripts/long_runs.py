@@ -137,15 +137,19 @@ def read_windows(path):
         return list(csv.DictReader(f))
 
 
-def write_windows(path, rows):
-    rows = sorted(rows, key=lambda r: (r["point"], float(r["t0"])))
+def write_rows(path, columns, rows):
+    """Writes rows (dicts; missing keys empty) as a CSV, atomically."""
     tmp = path + ".tmp"
     with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=columns)
         w.writeheader()
         for r in rows:
-            w.writerow({k: r.get(k, "") for k in COLUMNS})
+            w.writerow({k: r.get(k, "") for k in columns})
     os.replace(tmp, path)
+
+
+def write_windows(path, rows):
+    write_rows(path, COLUMNS, sorted(rows, key=lambda r: (r["point"], float(r["t0"]))))
 
 
 def large_contacts(block):
@@ -226,11 +230,7 @@ def run_cost(summary):
 
 
 def read_costs(store):
-    path = os.path.join(store, "costs.csv")
-    if not os.path.exists(path):
-        return {}
-    with open(path) as f:
-        return {r["point"]: r for r in csv.DictReader(f)}
+    return {r["point"]: r for r in read_windows(os.path.join(store, "costs.csv"))}
 
 
 def bank_cost(folder, point, store):
@@ -245,13 +245,7 @@ def bank_cost(folder, point, store):
     if point in costs and int(costs[point]["steps"]) > row["steps"]:
         return
     costs[point] = row
-    tmp = os.path.join(store, "costs.csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COST_COLUMNS)
-        w.writeheader()
-        for p in sorted(costs):
-            w.writerow({k: costs[p].get(k, "") for k in COST_COLUMNS})
-    os.replace(tmp, os.path.join(store, "costs.csv"))
+    write_rows(os.path.join(store, "costs.csv"), COST_COLUMNS, [costs[p] for p in sorted(costs)])
 
 
 def banked_cost(store, point, costs):
