@@ -15,13 +15,14 @@
 # seeds 151-153, 161-163, 171-173), continued here: the same options apart from t_end, banked into
 # this series at 30 s with `long_runs.py adopt --series finding2 --from-series seeds --points ...`
 # (docs/workflow.md), each row added here when its run is adopted. They went to 60 s with a row
-# t_end of 60 and now take the series t_end. Run from scratch, the workflow gives the same runs
-# bit for bit.
+# t_end of 60, then the series t_end to 100 s. At 100 s Psi6 had levelled off at 0.45 and 0.5 (issue 12's
+# criterion, `long_runs.py status --series finding2`): their rows stop at t_end 100, while 0.6-0.8 go on
+# with the series t_end (150 s from 2026-12-22). Run from scratch, the workflow gives the same runs bit for bit.
 description: "finding 2: phi_l = 0.55, phi_s 0.45-0.8, 3 seeds, to >= 100 s (continued across sessions)"
 defaults:
   phi_large: 0.55
   d_small: 0.001
-  t_end: 100
+  t_end: 150
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
@@ -33,12 +34,12 @@ points:
   - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1}
   - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2}
   - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3}
-  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151}
-  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161}
+  - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 100}
+  - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 100}
   - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171}
-  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152}
-  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162}
+  - {name: pl0.55_ps0.45_s2, phi_small: 0.45, seed: 152, t_end: 100}
+  - {name: pl0.55_ps0.5_s2, phi_small: 0.5, seed: 162, t_end: 100}
   - {name: pl0.55_ps0.6_s2, phi_small: 0.6, seed: 172}
-  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153}
-  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163}
+  - {name: pl0.55_ps0.45_s3, phi_small: 0.45, seed: 153, t_end: 100}
+  - {name: pl0.55_ps0.5_s3, phi_small: 0.5, seed: 163, t_end: 100}
   - {name: pl0.55_ps0.6_s3, phi_small: 0.6, seed: 173}
