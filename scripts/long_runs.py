@@ -13,7 +13,7 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py status --series finding2       # how far, and levelled off yet?
     python3 scripts/long_runs.py plot --series finding2 [--mark 22]  # Psi6, g(R) peak, contacts against time
     python3 scripts/long_runs.py plot --series bidisperse_separated --against bidisperse  # two starts, one figure
-    python3 scripts/long_runs.py table --series finding2        # the Psi6 table of docs/reproduction.md
+    python3 scripts/long_runs.py table --series finding2 [--from 100 --to 150]  # the Psi6 table of docs/reproduction.md
     python3 scripts/long_runs.py states --series seeds finding2 --from 3 --to 5   # seeds pooled, against phi_s
     python3 scripts/long_runs.py rdf --series finding2 --from 80 --to 100 --analyse ...  # g(R) families, seeds pooled
     python3 scripts/long_runs.py snapshots --series seeds --from 28 --to 30 --analyse ...  # last frames, S(k) maps
@@ -651,9 +651,17 @@ def plot(args):
 
 def table(args):
     """The markdown table of docs/reproduction.md: Psi6 of each run in every --every-th banked
-    window from the first, and in the last, with the S(k) peak of the last window."""
+    window from the first, and in the last, with the S(k) peak of the last window; with --from
+    and --to, of the windows wholly inside that span only (a long series' later part)."""
     rows = banked_windows(args)
+    lo = -math.inf if args.t_from is None else args.t_from - 1e-9
+    hi = math.inf if args.t_to is None else args.t_to + 1e-9
+    rows = [r for r in rows if float(r["t0"]) >= lo and float(r["t1"]) <= hi]
     if not rows:
+        if args.t_from is not None or args.t_to is not None:
+            span = f"{args.t_from if args.t_from is not None else 0:g}-{args.t_to if args.t_to is not None else math.inf:g}"
+            print(f"no banked windows of {args.series} inside {span} s", file=sys.stderr)
+            return 1
         return 0
     runs = {}
     for r in rows:
@@ -1049,8 +1057,8 @@ def main(argv=None):
     ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots",
                                         "compare"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states, rdf, snapshots and compare take several")
-    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots, compare: start of the span [s]")
-    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots, compare: end of the span [s]")
+    ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots, compare (and table, optionally): start of the span [s]")
+    ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots, compare (and table, optionally): end of the span [s]")
     ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")

@@ -195,6 +195,18 @@ PYEOF" "costs.csv after the bank: $(cat "$T/store/toy2/costs.csv" 2>&1)"
 cp "$T/store/toy2/costs.csv" "$T/costs_first.csv"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
 check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
+# table: every --every-th window and the last; with --from/--to only the windows wholly inside the span
+"${LR[@]}" table --series toy2 --store "$T/store" --every 1 --from 0.003 --to 0.005 > "$T/table.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/table.out' <<'PYEOF'
+import re, sys
+lines = open(sys.argv[1]).read().splitlines()
+spans = [tuple(map(float, m)) for m in re.findall(r'\| ([0-9.]+)-([0-9.]+) s', lines[0])]
+assert spans and all(a >= 0.003 - 1e-9 and b <= 0.005 + 1e-9 for a, b in spans), spans
+rows = [l for l in lines[2:] if l.startswith('| pl')]
+assert rows and all(l.count('|') == len(spans) + 3 for l in rows), rows
+PYEOF" "table --from/--to (rc $rc): $(head -3 "$T/table.out")"
+"${LR[@]}" table --series toy2 --store "$T/store" --from 1 --to 2 > "$T/table_none.out" 2>&1; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'no banked windows of toy2 inside' '$T/table_none.out'" "table over a span without windows (rc $rc)"
 "${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_w/toy2/windows.csv') -eq 5 ] && [ ! -e '$T/store_w/toy2/checkpoints' ]" \
   "bank --windows-only (rc $rc): $(tail -3 "$T/bank_w.out")"
