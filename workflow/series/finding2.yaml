@@ -18,7 +18,7 @@
 # t_end of 60, then the series t_end to 100 s. At 100 s Psi6 had levelled off at 0.45 and 0.5 (issue 12's
 # criterion, `long_runs.py status --series finding2`): their rows stop at t_end 100, while 0.6-0.8 went on
 # with the series t_end (150 s, 2026-12-22). At 150 s 0.6 and 0.7 had levelled off too; 0.8, still moving,
-# goes on with its own rows' t_end. Run from scratch, the workflow gives the same runs bit for bit.
+# went on with its own rows' t_end and levelled off at 170 s. Run from scratch, the workflow gives the same runs bit for bit.
 description: "finding 2: phi_l = 0.55, phi_s 0.45-0.8, 3 seeds, to >= 100 s (continued across sessions)"
 defaults:
   phi_large: 0.55
@@ -32,9 +32,9 @@ points:
   - {name: pl0.55_ps0.7_s1, phi_small: 0.7, seed: 1}
   - {name: pl0.55_ps0.7_s2, phi_small: 0.7, seed: 2}
   - {name: pl0.55_ps0.7_s3, phi_small: 0.7, seed: 3}
-  - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1, t_end: 160}
-  - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2, t_end: 160}
-  - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3, t_end: 160}
+  - {name: pl0.55_ps0.8_s1, phi_small: 0.8, seed: 1, t_end: 170}
+  - {name: pl0.55_ps0.8_s2, phi_small: 0.8, seed: 2, t_end: 170}
+  - {name: pl0.55_ps0.8_s3, phi_small: 0.8, seed: 3, t_end: 170}
   - {name: pl0.55_ps0.45_s1, phi_small: 0.45, seed: 151, t_end: 100}
   - {name: pl0.55_ps0.5_s1, phi_small: 0.5, seed: 161, t_end: 100}
   - {name: pl0.55_ps0.6_s1, phi_small: 0.6, seed: 171}
