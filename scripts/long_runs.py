@@ -111,6 +111,13 @@ def whole_windows(t_from, t_to, width):
     return range(math.ceil(t_from / width - 1e-9), math.floor(t_to / width + 1e-9))
 
 
+def rows_inside(rows, t_from=None, t_to=None):
+    """The banked window rows that lie wholly inside [t_from, t_to] (an end given as None is open)."""
+    lo = -math.inf if t_from is None else t_from - 1e-9
+    hi = math.inf if t_to is None else t_to + 1e-9
+    return [r for r in rows if float(r["t0"]) >= lo and float(r["t1"]) <= hi]
+
+
 def run_state(folder):
     """The RunState of the run in folder, from its checkpoint and config.json (both always
     current, unlike a summary after a hard kill), or None."""
@@ -653,10 +660,7 @@ def table(args):
     """The markdown table of docs/reproduction.md: Psi6 of each run in every --every-th banked
     window from the first, and in the last, with the S(k) peak of the last window; with --from
     and --to, of the windows wholly inside that span only (a long series' later part)."""
-    rows = banked_windows(args)
-    lo = -math.inf if args.t_from is None else args.t_from - 1e-9
-    hi = math.inf if args.t_to is None else args.t_to + 1e-9
-    rows = [r for r in rows if float(r["t0"]) >= lo and float(r["t1"]) <= hi]
+    rows = rows_inside(banked_windows(args), args.t_from, args.t_to)
     if not rows:
         if args.t_from is not None or args.t_to is not None:
             span = f"{args.t_from if args.t_from is not None else 0:g}-{args.t_to if args.t_to is not None else math.inf:g}"
@@ -726,7 +730,7 @@ def pool_states(store, series_list, t_from, t_to):
         state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
         groups.setdefault(state, {})[point] = {  # every seed, to name those left out
             "series": set(names),
-            "rows": [r for r in windows.values() if float(r["t0"]) >= t_from - 1e-9 and float(r["t1"]) <= t_to + 1e-9]}
+            "rows": rows_inside(windows.values(), t_from, t_to)}
     if len(widths) > 1:
         raise SystemExit(f"long_runs.py: the windows of {', '.join(series_list)} have different widths "
                          f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled")
