@@ -272,7 +272,11 @@ int main(int argc, char** argv) {
   if (rc == 0) progress.finish();
   const bool finished = rc == 0 && sim->step_count() >= total_steps;
   try {
+    // The summary's cumulative wall time is the one this checkpoint carries on to a --resume, so that
+    // a continued run's cost (long_runs.py's ledger) never falls below its first part's; the end
+    // snapshot below is output, not stepping, and stays out of it, as set-up does.
     if (rc == 0) checkpoint();
+    else st.wall_seconds = wall_before + elapsed();
     if (rc == 0 && g_signal != 0) {
       std::fprintf(stderr, "vibrated_mixture: interrupted at step %lld; checkpoint written, continue with --resume %s\n",
                    static_cast<long long>(sim->step_count()), dir.path().c_str());
@@ -281,7 +285,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "vibrated_mixture: paused at step %lld; continue with --resume %s\n", static_cast<long long>(sim->step_count()), dir.path().c_str());
     }
     if (finished) write_png_snapshot(dir.file("snapshot_end.png").string(), sim->particles(), c.L, c.L, 1000, "t = " + detail::num(sim->time()) + " s");
-    st.wall_seconds = wall_before + elapsed();
     dir.write_atomic(finished ? "summary.json" : "summary.partial.json",
                      summary_json(c, *sim, st, n, elapsed(), sim->step_count() - first_step, finished, dir.path()).dump(2) + "\n");
   } catch (const std::exception& e) {
