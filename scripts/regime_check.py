@@ -14,6 +14,11 @@ one-size control, judged from a run's dump and series:
   half of the dumps).
 
     python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
+                                    [--plot out.png] [--snapshots out.png]
+
+--plot draws, per run, T_h of both species in 1 s means and the rms relative xy displacement of
+the large spheres against time (log-log: a fluid's grows as t^(1/2), a frozen or arrested one's
+flattens); --snapshots puts each run's snapshot_start.png and snapshot_end.png side by side.
 """
 import argparse
 import csv
@@ -76,7 +81,9 @@ def displacements(dump, dt):
 def start_displacement(folder, first_frame):
     """rms xy displacement (minimum image) of the large spheres (type 1) from the start
     (initial.data) to the first dump frame ((lx, ly), xy by id): what moved before the dumps
-    began."""
+    began; NaN for a run without its initial.data (one restored from a banked state)."""
+    if first_frame is None or not os.path.exists(os.path.join(folder, "initial.data")):
+        return float("nan")
     lines = open(os.path.join(folder, "initial.data")).read().split("\n")
     i = lines.index("Atoms # sphere") + 2
     start = {}
@@ -84,8 +91,6 @@ def start_displacement(folder, first_frame):
         w = lines[i].split()
         start[int(w[0])] = (int(w[1]), float(w[4]), float(w[5]))
         i += 1
-    if first_frame is None:
-        return float("nan")
     (lx, ly), xy = first_frame
     ids = sorted(start)
     a = np.array([[start[k][1], start[k][2]] for k in ids])
@@ -141,7 +146,11 @@ def check(folder):
             "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
-            "verdict": verdict(disp, wins, float(p["d_large"]))}
+            "verdict": verdict(disp, wins, float(p["d_large"])),
+            "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp],
+                       "drift": [r["drift"] for r in disp]},
+            "T_h_1s": series_windows(os.path.join(folder, "series.csv"),
+                                     [t0 + k for k in range(int(t_end - t0) + 1)]) if t_end - t0 >= 1 else []}
 
 
 def markdown(results):
@@ -159,11 +168,64 @@ def markdown(results):
     return "\n".join(out) + "\n"
 
 
+def plot(results, path):
+    """T_h per species (1 s means) and the large spheres' rms relative displacement against time."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, r in enumerate(results):
+        c = f"C{k}"
+        lab = f"{r['run']} ({r['phi_l']:g}, {r['phi_s']:g})"
+        w = r["T_h_1s"]
+        if w:
+            mid = [float(x["window"].split("-")[0]) + 0.5 for x in w]
+            a.semilogy(mid, [x["T_h_large"] for x in w], "-", color=c, label=f"{lab}, large")
+            if r["N_s"]:
+                a.semilogy(mid, [x["T_h_small"] for x in w], "--", color=c, label=f"{lab}, small")
+        t = np.array(r["curves"]["t"])
+        d = 1e3 * np.array(r["curves"]["rms_rel_large"])
+        ok = (t > t[0]) & (d > 0) if len(t) else np.array([], bool)
+        if ok.any():
+            b.loglog(t[ok] - t[0], d[ok], "-", color=c, label=lab)
+    a.set_xlabel("t [s]")
+    a.set_ylabel("horizontal temperature T_h [m^2/s^2]")
+    a.legend(fontsize=7)
+    b.set_xlabel("time since the first dump frame [s]")
+    b.set_ylabel("rms relative xy displacement, large [mm]")
+    xs = np.array([0.1, 100.0])
+    b.loglog(xs, 1.0 * np.sqrt(xs), ":", color="grey", label="slope 1/2 (diffusion)")
+    b.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def snapshots(folders, path):
+    """Each run's start and end snapshots (the PNGs vibrated_mixture writes), one row per run."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(len(folders), 2, figsize=(9, 4.4 * len(folders)), squeeze=False)
+    for i, folder in enumerate(folders):
+        t_end = json.load(open(os.path.join(folder, "summary.json")))["time"]
+        for j, (name, label) in enumerate([("snapshot_start.png", "start"), ("snapshot_end.png", f"end, t = {t_end:.4g} s")]):
+            ax[i][j].axis("off")
+            f = os.path.join(folder, name)
+            if os.path.exists(f):
+                ax[i][j].imshow(mpimg.imread(f))
+            ax[i][j].set_title(f"{os.path.basename(os.path.normpath(folder))}: {label}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="run directories (summary.json, series.csv, dump.lammpstrj)")
     ap.add_argument("--json", help="write the full results here")
     ap.add_argument("--markdown", help="write the table here")
+    ap.add_argument("--plot", help="draw T_h and the relative displacement against time here (PNG)")
+    ap.add_argument("--snapshots", help="put each run's start and end snapshots side by side here (PNG)")
     args = ap.parse_args(argv)
     results = []
     for folder in args.runs:
@@ -175,8 +237,13 @@ def main(argv=None):
     print(table)
     if args.markdown:
         open(args.markdown, "w").write(table)
-    if args.json:
-        json.dump(results, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
+    if args.plot:
+        plot(results, args.plot)
+    if args.snapshots:
+        snapshots(args.runs, args.snapshots)
+    if args.json:  # the curves stay out: the JSON is the table's numbers
+        slim = [{k: v for k, v in r.items() if k not in ("curves", "T_h_1s")} for r in results]
+        json.dump(slim, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
     return 0
 
 

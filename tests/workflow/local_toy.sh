@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:8 L100:4 convention:2; do
+for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:8 L100:4 convention:2 regime_limits_long:2; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -74,6 +74,23 @@ assert a['particles'] == s['particles']['large'], (a['particles'], s['particles'
 # The same point run by hand with the options the workflow recorded: the same bytes.
 "$V" --out "$T/hand" $(cat "$T/a/runs/toy2/pl0.2_ps0.8/workflow_args.txt") 2>/dev/null
 check "cmp -s '$T/hand/dump.lammpstrj' '$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj'" "workflow run differs from the same run by hand"
+
+# scripts/regime_check.py (the regime limits, the one-size control) reads the toy runs: one result
+# per run with four windows and a verdict; the plot is drawn; the JSON leaves the curves out; a
+# folder without a finished run is refused.
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2/pl0.2_ps0.8" "$T/a/runs/toy2/pl0.55_ps0.6" \
+  --json "$T/regime.json" --markdown "$T/regime.md" --plot "$T/regime.png" --snapshots "$T/regime_snap.png" > "$T/regime.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/regime.png' ] && [ -s '$T/regime_snap.png' ] && [ \$(grep -c '^| pl0' '$T/regime.md') -eq 2 ] && /usr/bin/python3 - '$T/regime.json' <<'PYEOF'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert [x['run'] for x in r] == ['pl0.2_ps0.8', 'pl0.55_ps0.6'], r
+for x in r:
+    assert len(x['windows']) == 4 and len(x['displacement']) == 5 and x['verdict'], x
+    assert 'curves' not in x and 'T_h_1s' not in x, sorted(x)
+    assert x['start_displacement_large'] >= 0, x['start_displacement_large']
+PYEOF" "regime_check on the toy runs (rc $rc): $(tail -3 "$T/regime.out")"
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
 
 # 3. Finished points are not rerun.
 stamp0=$(stat -c %y "$T/a/runs/toy2/pl0.2_ps0.8/summary.json" 2>/dev/null)

@@ -11,7 +11,7 @@ points:
   - {phi_large: 0.2,  phi_small: 1.0,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.2,  phi_small: 1.2,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.2,  phi_small: 1.4,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 30}
-  - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: separated, t_end: 90}
+  - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: separated, t_end: 120}
   - {phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 90}
   - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
