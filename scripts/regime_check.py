@@ -147,10 +147,8 @@ def check(folder):
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
             "verdict": verdict(disp, wins, float(p["d_large"])),
-            "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp],
-                       "drift": [r["drift"] for r in disp]},
-            "T_h_1s": series_windows(os.path.join(folder, "series.csv"),
-                                     [t0 + k for k in range(int(t_end - t0) + 1)]) if t_end - t0 >= 1 else []}
+            "t0": t0,
+            "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp]}}
 
 
 def markdown(results):
@@ -168,18 +166,20 @@ def markdown(results):
     return "\n".join(out) + "\n"
 
 
-def plot(results, path):
-    """T_h per species (1 s means) and the large spheres' rms relative displacement against time."""
+def plot(folders, results, path):
+    """T_h per species (1 s means, read from each run's series.csv here, only for the plot) and the
+    large spheres' rms relative displacement against time."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for k, r in enumerate(results):
+    for k, (folder, r) in enumerate(zip(folders, results)):
         c = f"C{k}"
         lab = f"{r['run']} ({r['phi_l']:g}, {r['phi_s']:g})"
-        w = r["T_h_1s"]
-        if w:
-            mid = [float(x["window"].split("-")[0]) + 0.5 for x in w]
+        edges = [r["t0"] + j for j in range(int(r["t_end"] - r["t0"]) + 1)]
+        if len(edges) > 1:
+            w = series_windows(os.path.join(folder, "series.csv"), edges)
+            mid = [e + 0.5 for e in edges[:-1]]
             a.semilogy(mid, [x["T_h_large"] for x in w], "-", color=c, label=f"{lab}, large")
             if r["N_s"]:
                 a.semilogy(mid, [x["T_h_small"] for x in w], "--", color=c, label=f"{lab}, small")
@@ -200,21 +200,20 @@ def plot(results, path):
     fig.savefig(path, dpi=110)
 
 
-def snapshots(folders, path):
+def snapshots(folders, results, path):
     """Each run's start and end snapshots (the PNGs vibrated_mixture writes), one row per run."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.image as mpimg
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(len(folders), 2, figsize=(9, 4.4 * len(folders)), squeeze=False)
-    for i, folder in enumerate(folders):
-        t_end = json.load(open(os.path.join(folder, "summary.json")))["time"]
-        for j, (name, label) in enumerate([("snapshot_start.png", "start"), ("snapshot_end.png", f"end, t = {t_end:.4g} s")]):
+    for i, (folder, r) in enumerate(zip(folders, results)):
+        for j, (name, label) in enumerate([("snapshot_start.png", "start"), ("snapshot_end.png", f"end, t = {r['t_end']:.4g} s")]):
             ax[i][j].axis("off")
             f = os.path.join(folder, name)
             if os.path.exists(f):
                 ax[i][j].imshow(mpimg.imread(f))
-            ax[i][j].set_title(f"{os.path.basename(os.path.normpath(folder))}: {label}", fontsize=9)
+            ax[i][j].set_title(f"{r['run']}: {label}", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
 
@@ -238,11 +237,11 @@ def main(argv=None):
     if args.markdown:
         open(args.markdown, "w").write(table)
     if args.plot:
-        plot(results, args.plot)
+        plot(args.runs, results, args.plot)
     if args.snapshots:
-        snapshots(args.runs, args.snapshots)
-    if args.json:  # the curves stay out: the JSON is the table's numbers
-        slim = [{k: v for k, v in r.items() if k not in ("curves", "T_h_1s")} for r in results]
+        snapshots(args.runs, results, args.snapshots)
+    if args.json:  # the plot's inputs stay out: the JSON is the table's numbers
+        slim = [{k: v for k, v in r.items() if k not in ("t0", "curves")} for r in results]
         json.dump(slim, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
     return 0
 

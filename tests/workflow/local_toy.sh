@@ -86,7 +86,7 @@ r = json.load(open(sys.argv[1]))
 assert [x['run'] for x in r] == ['pl0.2_ps0.8', 'pl0.55_ps0.6'], r
 for x in r:
     assert len(x['windows']) == 4 and len(x['displacement']) == 5 and x['verdict'], x
-    assert 'curves' not in x and 'T_h_1s' not in x, sorted(x)
+    assert 'curves' not in x and 't0' not in x, sorted(x)
     assert x['start_displacement_large'] >= 0, x['start_displacement_large']
 PYEOF" "regime_check on the toy runs (rc $rc): $(tail -3 "$T/regime.out")"
 /usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
