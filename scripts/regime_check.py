@@ -14,17 +14,26 @@ one-size control, judged from a run's dump and series:
   half of the dumps).
 
     python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
-                                    [--plot out.png] [--snapshots out.png]
+                                    [--plot out.png] [--snapshots out.png] [--pooled-json out.json]
 
 --plot draws, per run, T_h of both species in 1 s means and the rms relative xy displacement of
 the large spheres against time (log-log: a fluid's grows as t^(1/2), a frozen or arrested one's
 flattens); --snapshots puts each run's snapshot_start.png and snapshot_end.png side by side.
+
+Runs of one state point with different seeds are named <point>_s<seed> (a run named <point>
+alone is its seed 1): a second table pools each point's seeds into a mean and its seed error (the
+standard error of the mean over seeds) of T_h per species over the run, of the large spheres'
+rms relative displacement at the end, of their diffusion constant D (a least-squares fit of the
+mean square relative displacement, <r^2> = 4 D t + c in two dimensions, over the last three
+quarters of the dumps, the first quarter left out as the transient from the start) and of the contact peak of
+g(R) (the largest g at R/d_l 0.90-1.15 in analysis/rdf.csv, where the run has been analysed);
+--pooled-json writes it with each seed's values.
 """
 import argparse
 import csv
 import json
-import math
 import os
+import re
 import sys
 
 import numpy as np
@@ -142,13 +151,85 @@ def check(folder):
     edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
     wins = series_windows(os.path.join(folder, "series.csv"), edges)
     at = lambda t: min(disp, key=lambda r: abs(r["t"] - t)) if disp else {"drift": float("nan")}  # noqa: E731
+    late = [r for r in disp if r["t"] >= edges[1] - 1e-9 and "rms_rel_1" in r]
+    diffusion = float(np.polyfit([r["t"] for r in late], [r["rms_rel_1"] ** 2 for r in late], 1)[0] / 4) \
+        if len(late) >= 3 else float("nan")
     return {"run": os.path.basename(os.path.normpath(folder)), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
             "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
             "verdict": verdict(disp, wins, float(p["d_large"])),
+            "D_large": diffusion, "contact_peak": contact_peak(folder),
             "t0": t0,
             "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp]}}
+
+
+def contact_peak(folder):
+    """Largest g(R) of the large spheres at R/d_l 0.90-1.15 (analysis/rdf.csv of the workflow's
+    analysis); None where the run has not been analysed."""
+    f = os.path.join(folder, "analysis", "rdf.csv")
+    if not os.path.exists(f):
+        return None
+    g = [float(r["g"]) for r in csv.DictReader(open(f)) if 0.90 <= float(r["r_over_d"]) <= 1.15]
+    return max(g) if g else None
+
+
+def point_of(run):
+    """The state point of a run name: the name less a trailing _s<seed>."""
+    return re.sub(r"_s\d+$", "", run)
+
+
+def seed_mean(values):
+    """Mean, standard error of the mean over seeds (None for one seed) and the count."""
+    v = np.array([x for x in values if x is not None and x == x], float)
+    if len(v) == 0:
+        return float("nan"), None, 0
+    return float(v.mean()), (float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else None), len(v)
+
+
+def pooled(results):
+    """Per state point, in the order of first appearance: the seeds' runs pooled (module doc)."""
+    groups = {}
+    for r in results:
+        groups.setdefault(point_of(r["run"]), []).append(r)
+    out = []
+    for point, rs in groups.items():
+        row = {"point": point, "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
+               "runs": [r["run"] for r in rs], "t_end": sorted({r["t_end"] for r in rs}),
+               "verdicts": sorted({r["verdict"] for r in rs})}
+        quantities = {
+            "T_h_large": [float(np.mean([w["T_h_large"] for w in r["windows"]])) for r in rs],
+            "T_h_small": [float(np.mean([w["T_h_small"] for w in r["windows"]])) if r["N_s"] else None for r in rs],
+            "rms_rel_large_end": [r["displacement"][-1].get("rms_rel_1") for r in rs],
+            "D_large": [r["D_large"] for r in rs],
+            "contact_peak": [r["contact_peak"] for r in rs]}
+        for k, v in quantities.items():
+            m, e, n = seed_mean(v)
+            row[k] = {"mean": m, "seed_error": e, "n": n, "per_seed": v}
+        out.append(row)
+    return out
+
+
+def fmt(q, scale=1.0, spec=".3g"):
+    """mean +- seed error (n), or the one value, or '-'."""
+    if q["n"] == 0:
+        return "-"
+    if q["seed_error"] is None:
+        return f"{scale * q['mean']:{spec}} (1 seed)"
+    return f"{scale * q['mean']:{spec}} +- {scale * q['seed_error']:{spec}}"
+
+
+def pooled_markdown(rows):
+    out = ["| state point | seeds | t_end [s] | T_h large over the run [m^2/s^2] | T_h small | "
+           "rms relative xy displacement of the large spheres at the end [mm] | D of the large spheres [m^2/s] | "
+           "contact peak of g(R), last analysed frames | verdicts |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
+                   f"{fmt(r['T_h_large'])} | {fmt(r['T_h_small'])} | {fmt(r['rms_rel_large_end'], 1e3)} | "
+                   f"{fmt(r['D_large'], 1.0, '.2g')} | {fmt(r['contact_peak'], 1.0, '.3g')} | "
+                   f"{'; '.join(r['verdicts'])} |")
+    return "\n".join(out) + "\n"
 
 
 def markdown(results):
@@ -223,6 +304,7 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", help="run directories (summary.json, series.csv, dump.lammpstrj)")
     ap.add_argument("--json", help="write the full results here")
     ap.add_argument("--markdown", help="write the table here")
+    ap.add_argument("--pooled-json", help="write the seeds pooled per state point here")
     ap.add_argument("--plot", help="draw T_h and the relative displacement against time here (PNG)")
     ap.add_argument("--snapshots", help="put each run's start and end snapshots side by side here (PNG)")
     args = ap.parse_args(argv)
@@ -232,7 +314,10 @@ def main(argv=None):
             print(f"regime_check: {folder}: no summary.json (not a finished run)", file=sys.stderr)
             return 2
         results.append(check(folder))
+    groups = pooled(results)
     table = markdown(results)
+    if any(g["seeds"] > 1 for g in groups):
+        table += "\nSeeds pooled (mean +- seed error, the standard error of the mean over seeds):\n\n" + pooled_markdown(groups)
     print(table)
     if args.markdown:
         open(args.markdown, "w").write(table)
@@ -243,6 +328,8 @@ def main(argv=None):
     if args.json:  # the plot's inputs stay out: the JSON is the table's numbers
         slim = [{k: v for k, v in r.items() if k not in ("t0", "curves")} for r in results]
         json.dump(slim, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
+    if args.pooled_json:
+        json.dump(groups, open(args.pooled_json, "w"), indent=1)
     return 0
 
 

@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:8 L100:4 convention:2 regime_limits_long:2; do
+for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:10 L100:8 convention:2 regime_limits_long:6; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -89,6 +89,20 @@ for x in r:
     assert 'curves' not in x and 't0' not in x, sorted(x)
     assert x['start_displacement_large'] >= 0, x['start_displacement_large']
 PYEOF" "regime_check on the toy runs (rc $rc): $(tail -3 "$T/regime.out")"
+# Seeds pooled: a copy of one toy run named as its second seed pools with it into one state point of
+# two seeds (identical copies: seed error 0, mean the run's own value); the other point stays alone.
+mkdir -p "$T/pool" && cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8" && cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s2"
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s2" "$T/a/runs/toy2/pl0.55_ps0.6" \
+  --markdown "$T/pool.md" --pooled-json "$T/pool.json" > "$T/pool.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'Seeds pooled' '$T/pool.md' && /usr/bin/python3 - '$T/pool.json' '$T/regime.json' <<'PYEOF'
+import json, sys
+g, one = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))[0]
+assert [(x['point'], x['seeds']) for x in g] == [('pl0.2_ps0.8', 2), ('pl0.55_ps0.6', 1)], g
+q = g[0]['rms_rel_large_end']
+assert q['n'] == 2 and q['seed_error'] == 0 and abs(q['mean'] - one['displacement'][-1]['rms_rel_1']) < 1e-15, q
+same = lambda a, b: a == b or (a != a and b != b)  # noqa: E731 (D is NaN for a run of too few frames)
+assert same(g[0]['D_large']['mean'], one['D_large']) and g[1]['T_h_large']['seed_error'] is None, g
+PYEOF" "regime_check pooling seeds (rc $rc): $(tail -3 "$T/pool.out")"
 /usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
 

@@ -6,7 +6,11 @@
 # series is (0.1 s between frames from 1 s, 1 s windows), so that the windows compare with the
 # three L = 50 mm seeds of the same points over the same span (long_runs.py bank --windows-only,
 # then states; docs/reproduction.md, finding 6).
-description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points"
+#
+# Seed 2 (issue 12, a seed error on every claim row): the same four points with seed 2 (each its
+# own placement of both species), named _s2; the rows without a suffix are seed 1 (the default).
+# long_runs.py pools a point's seeds by the name less its _s<seed>.
+description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points, 2 seeds"
 defaults:
   t_end: 10
   t_sample: 1.0
@@ -18,3 +22,7 @@ points:
   - {phi_large: 0.2,  phi_small: 1.4,  d_small: 0.001, L: 0.1}
   - {phi_large: 0.55, phi_small: 0.45, d_small: 0.001, L: 0.1}
   - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, L: 0.1}
+  - {name: pl0.2_ps0.8_s2,   phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, L: 0.1, seed: 2}
+  - {name: pl0.2_ps1.4_s2,   phi_large: 0.2,  phi_small: 1.4,  d_small: 0.001, L: 0.1, seed: 2}
+  - {name: pl0.55_ps0.45_s2, phi_large: 0.55, phi_small: 0.45, d_small: 0.001, L: 0.1, seed: 2}
+  - {name: pl0.55_ps0.8_s2,  phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, L: 0.1, seed: 2}
