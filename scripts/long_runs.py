@@ -837,7 +837,8 @@ def compare(args):
             sd = ref[key + "_err"] * math.sqrt(ref[key + "_n"]) if ref[key + "_n"] >= 2 else math.nan
             n_test = max(t[key + "_n"], 1)
             se = sd * math.sqrt(1.0 / ref[key + "_n"] + 1.0 / n_test) if math.isfinite(sd) else math.nan
-            row.update({key: t[key], key + "_ref": ref[key], key + "_ref_sd": sd,
+            row.update({key: t[key], key + "_seed_err": t[key + "_err"] if t[key + "_n"] >= 2 else math.nan,
+                        key + "_ref": ref[key], key + "_ref_sd": sd,
                         key + "_ratio": t[key] / ref[key] if ref[key] else math.nan,
                         key + "_z": (t[key] - ref[key]) / se if se and math.isfinite(se) and se > 0 else math.nan})
         rows.append(row)
@@ -862,12 +863,15 @@ def compare(args):
                 ax.plot(xs, [r["psi6_null_p95"] for r in sel], "_", ms=14, color=f"C{k}", label=f"{'+'.join(args.series)} patch null p95")
     against_phi_s(fig, axes, [title for _, title, _ in COMPARE_KEYS], t_from, t_to,
                   f"{', '.join(args.series)} (squares) against {', '.join(args.against)} (circles: mean over seeds)", base + ".png", 6)
-    print(f"{', '.join(args.series)} against {', '.join(args.against)}, {t_from:g}-{t_to:g} s: value / reference "
-          f"(mean over its seeds +- s.d. of one run), ratio, z")
+    print(f"{', '.join(args.series)} against {', '.join(args.against)}, {t_from:g}-{t_to:g} s: value (mean over its "
+          f"seeds +- seed error, where two or more) / reference (mean over its seeds +- s.d. of one run), ratio, z")
     print("| (phi_l, phi_s) | seeds | " + " | ".join(title for _, title, _ in COMPARE_KEYS) + " |")
     print("|---|---|" + "---|" * len(COMPARE_KEYS))
     for r in rows:
-        cells = [f"{r[k]:.{d}f} / {r[k + '_ref']:.{d}f} +- {r[k + '_ref_sd']:.{d}f} ({r[k + '_ratio']:.2f}, z = {r[k + '_z']:+.1f})"
+        def value(k, d):
+            err = r[k + "_seed_err"]
+            return f"{r[k]:.{d}f}" + (f" +- {err:.{d}f}" if math.isfinite(err) else "")
+        cells = [f"{value(k, d)} / {r[k + '_ref']:.{d}f} +- {r[k + '_ref_sd']:.{d}f} ({r[k + '_ratio']:.2f}, z = {r[k + '_z']:+.1f})"
                  for k, _, d in COMPARE_KEYS]
         print(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} vs {r['ref_seeds']} | " + " | ".join(cells) + " |")
     print(f"wrote {base}.csv, {base}.png")

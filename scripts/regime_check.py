@@ -216,7 +216,7 @@ def fmt(q, scale=1.0, spec=".3g"):
         return "-"
     if q["seed_error"] is None:
         return f"{scale * q['mean']:{spec}} (1 seed)"
-    return f"{scale * q['mean']:{spec}} +- {scale * q['seed_error']:{spec}}"
+    return f"{scale * q['mean']:{spec}} +- {scale * q['seed_error']:.2g}"
 
 
 def pooled_markdown(rows):
