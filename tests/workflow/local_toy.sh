@@ -295,7 +295,20 @@ assert abs(float(c['psi6_ref_sd']) - 0.1 / math.sqrt(2)) < 1e-9, c['psi6_ref_sd'
 assert abs(float(c['psi6_ratio']) - (m + 0.25) / (m + 0.05)) < 1e-9, c['psi6_ratio']
 assert abs(float(c['psi6_z']) - 0.2 / (0.1 / math.sqrt(2) * math.sqrt(1.5))) < 1e-6, c['psi6_z']
 assert abs(float(c['g_contact_ratio']) - 1) < 1e-9 and float(c['g_contact_ref_sd']) == 0, c  # g(R) the same in all three
+assert math.isnan(float(c['psi6_seed_err'])), c['psi6_seed_err']  # one run: no seed error of its own
 PYEOF" "compare one run against two seeds (rc $rc): $(tail -5 "$T/compare.out")"
+# ... and the two seeds against a reference of two (copies of "single" as its seeds 1 and 2): the
+# test's own seed error, 0.05, is written beside its mean and printed as mean +- error
+mkdir -p "$T/st/singleB"
+sed 's/^pl0.2_ps0.8,/pl0.2_ps0.8_s2,/' "$T/st/single/windows.csv" > "$T/st/singleB/windows.csv"
+"${LR[@]}" compare --series seedA seedB --against single singleB --store "$T/st" --from 0.002 --to 0.005 > "$T/compare2.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/st/compare_seedA_seedB_vs_single_singleB_0.002-0.005.csv' <<'PYEOF'
+import csv, sys
+(c,) = list(csv.DictReader(open(sys.argv[1])))
+assert int(c['seeds']) == 2 and int(c['ref_seeds']) == 2, c
+assert abs(float(c['psi6_seed_err']) - 0.05) < 1e-9, c['psi6_seed_err']
+PYEOF
+grep -q ' +- 0.050 / ' '$T/compare2.out'" "compare two seeds against two (rc $rc): $(tail -5 "$T/compare2.out")"
 "${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
