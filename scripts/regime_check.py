@@ -23,11 +23,13 @@ flattens); --snapshots puts each run's snapshot_start.png and snapshot_end.png s
 Runs of one state point with different seeds are named <point>_s<seed> (a run named <point>
 alone is its seed 1): a second table pools each point's seeds into a mean and its seed error (the
 standard error of the mean over seeds) of T_h per species over the run, of the large spheres'
-rms relative displacement at the end, of their diffusion constant D (a least-squares fit of the
+rms relative displacement and the collective drift at the end, of their diffusion constant D (a least-squares fit of the
 mean square relative displacement, <r^2> = 4 D t + c in two dimensions, over the last three
 quarters of the dumps, the first quarter left out as the transient from the start) and of the contact peak of
 g(R) (the largest g at R/d_l 0.90-1.15 in analysis/rdf.csv, where the run has been analysed);
---pooled-json writes it with each seed's values.
+--pooled-json writes it with each seed's values. --add-results pools in the runs of an earlier
+--json output whose folders are gone (kept only as their results): they join both tables and the
+JSON as they were.
 """
 import argparse
 import csv
@@ -201,6 +203,7 @@ def pooled(results):
             "T_h_large": [float(np.mean([w["T_h_large"] for w in r["windows"]])) for r in rs],
             "T_h_small": [float(np.mean([w["T_h_small"] for w in r["windows"]])) if r["N_s"] else None for r in rs],
             "rms_rel_large_end": [r["displacement"][-1].get("rms_rel_1") for r in rs],
+            "drift_end": [r["displacement"][-1].get("drift") for r in rs],
             "D_large": [r["D_large"] for r in rs],
             "contact_peak": [r["contact_peak"] for r in rs]}
         for k, v in quantities.items():
@@ -221,12 +224,13 @@ def fmt(q, scale=1.0, spec=".3g"):
 
 def pooled_markdown(rows):
     out = ["| state point | seeds | t_end [s] | T_h large over the run [m^2/s^2] | T_h small | "
-           "rms relative xy displacement of the large spheres at the end [mm] | D of the large spheres [m^2/s] | "
+           "rms relative xy displacement of the large spheres at the end [mm] | collective drift at the end [mm] | "
+           "D of the large spheres [m^2/s] | "
            "contact peak of g(R), last analysed frames | verdicts |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
-                   f"{fmt(r['T_h_large'])} | {fmt(r['T_h_small'])} | {fmt(r['rms_rel_large_end'], 1e3)} | "
+                   f"{fmt(r['T_h_large'])} | {fmt(r['T_h_small'])} | {fmt(r['rms_rel_large_end'], 1e3)} | {fmt(r['drift_end'], 1e3)} | "
                    f"{fmt(r['D_large'], 1.0, '.2g')} | {fmt(r['contact_peak'], 1.0, '.3g')} | "
                    f"{'; '.join(r['verdicts'])} |")
     return "\n".join(out) + "\n"
@@ -305,6 +309,9 @@ def main(argv=None):
     ap.add_argument("--json", help="write the full results here")
     ap.add_argument("--markdown", help="write the table here")
     ap.add_argument("--pooled-json", help="write the seeds pooled per state point here")
+    ap.add_argument("--add-results", metavar="JSON", action="append", default=[],
+                    help="also pool the runs of an earlier --json output (runs no longer on disk; repeatable): "
+                         "they join the tables, not the plot or the snapshots")
     ap.add_argument("--plot", help="draw T_h and the relative displacement against time here (PNG)")
     ap.add_argument("--snapshots", help="put each run's start and end snapshots side by side here (PNG)")
     args = ap.parse_args(argv)
@@ -314,6 +321,15 @@ def main(argv=None):
             print(f"regime_check: {folder}: no summary.json (not a finished run)", file=sys.stderr)
             return 2
         results.append(check(folder))
+    for path in args.add_results:
+        try:
+            earlier = json.load(open(path))
+        except (OSError, ValueError) as e:
+            print(f"regime_check: --add-results {path}: {e}", file=sys.stderr)
+            return 2
+        known = {r["run"] for r in results}
+        results += [dict(r, D_large=r.get("D_large", float("nan")), contact_peak=r.get("contact_peak"))
+                    for r in earlier if r["run"] not in known]
     groups = pooled(results)
     table = markdown(results)
     if any(g["seeds"] > 1 for g in groups):
@@ -321,10 +337,11 @@ def main(argv=None):
     print(table)
     if args.markdown:
         open(args.markdown, "w").write(table)
+    on_disk = results[:len(args.runs)]
     if args.plot:
-        plot(args.runs, results, args.plot)
+        plot(args.runs, on_disk, args.plot)
     if args.snapshots:
-        snapshots(args.runs, results, args.snapshots)
+        snapshots(args.runs, on_disk, args.snapshots)
     if args.json:  # the plot's inputs stay out: the JSON is the table's numbers
         slim = [{k: v for k, v in r.items() if k not in ("t0", "curves")} for r in results]
         json.dump(slim, open(args.json, "w"), indent=1, default=lambda x: x.tolist())

@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:10 L100:8 convention:2 regime_limits_long:6; do
+for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:10 L100:8 convention:2 regime_limits_long:5; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -103,6 +103,14 @@ assert q['n'] == 2 and q['seed_error'] == 0 and abs(q['mean'] - one['displacemen
 same = lambda a, b: a == b or (a != a and b != b)  # noqa: E731 (D is NaN for a run of too few frames)
 assert same(g[0]['D_large']['mean'], one['D_large']) and g[1]['T_h_large']['seed_error'] is None, g
 PYEOF" "regime_check pooling seeds (rc $rc): $(tail -3 "$T/pool.out")"
+# ... and with seed 1 kept only as its results (--add-results: the JSON of the first check)
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/regime.json" --pooled-json "$T/pool2.json" > "$T/pool2.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/pool2.json' <<'PYEOF'
+import json, sys
+g = json.load(open(sys.argv[1]))
+assert [(x['point'], x['seeds'], x['runs']) for x in g] == [('pl0.2_ps0.8', 2, ['pl0.2_ps0.8_s2', 'pl0.2_ps0.8']), ('pl0.55_ps0.6', 1, ['pl0.55_ps0.6'])], g
+assert g[0]['drift_end']['n'] == 2 and g[0]['drift_end']['seed_error'] == 0, g[0]['drift_end']
+PYEOF" "regime_check --add-results (rc $rc): $(tail -3 "$T/pool2.out")"
 /usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
 

@@ -6,10 +6,14 @@
 # phi_3D 0.19 and 0.23) and one above phi_3D = 0.5 at phi_l = 0.55 (phi_s = 1.2: phi_3D = 0.543).
 # Ratio 3, L = 50 mm, Gamma = 25, lammps-2021 as the ratio3 series; the program warns outside the
 # regime. Judged by scripts/regime_check.py (horizontal temperatures and displacements in time).
-description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 5 s"
+# (0.55, 1.2) has a second seed (issue 12, a seed error on every claim row; session 17), named _s2
+# with seed 2, its own placement of both species; its seed 1 run is kept as its regime_check
+# results (docs/reproduction/regime_limits.json), which regime_check.py --add-results pools with it.
+description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 5 s (2 seeds)"
 defaults:
   free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
 points:
   - {phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 10.0}
   - {phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 10.0}
   - {phi_large: 0.55, phi_small: 1.2, d_small: 0.001}
+  - {name: pl0.55_ps1.2_s2, phi_large: 0.55, phi_small: 1.2, d_small: 0.001, seed: 2}
