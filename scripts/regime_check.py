@@ -29,7 +29,8 @@ quarters of the dumps, the first quarter left out as the transient from the star
 g(R) (the largest g at R/d_l 0.90-1.15 in analysis/rdf.csv, where the run has been analysed);
 --pooled-json writes it with each seed's values. --add-results pools in the runs of an earlier
 --json output whose folders are gone (kept only as their results): they join both tables and the
-JSON as they were.
+JSON as they were; a run named as one already given is left out with a note. Two runs of one
+state point with the same seed, or ending at different times, are refused (exit status 2).
 """
 import argparse
 import csv
@@ -167,18 +168,24 @@ def check(folder):
 
 
 def contact_peak(folder):
-    """Largest g(R) of the large spheres at R/d_l 0.90-1.15 (analysis/rdf.csv of the workflow's
-    analysis); None where the run has not been analysed."""
-    f = os.path.join(folder, "analysis", "rdf.csv")
-    if not os.path.exists(f):
+    """The contact peak of the large spheres' g(R) as everywhere in the project (the largest g at
+    R/d_l 0.9-1.2, reproduction.rdf_peaks) from analysis/rdf.csv of the workflow's analysis; None
+    where the run has not been analysed."""
+    if not os.path.exists(os.path.join(folder, "analysis", "rdf.csv")):
         return None
-    g = [float(r["g"]) for r in csv.DictReader(open(f)) if 0.90 <= float(r["r_over_d"]) <= 1.15]
-    return max(g) if g else None
+    import reproduction  # noqa: E402 (scripts/; loads matplotlib, so only where there is a g(R) to read)
+    return reproduction.rdf_peaks(os.path.join(folder, "analysis"))["g_contact"]
 
 
 def point_of(run):
     """The state point of a run name: the name less a trailing _s<seed>."""
     return re.sub(r"_s\d+$", "", run)
+
+
+def seed_of(run):
+    """The seed of a run name: its trailing _s<seed>, 1 for a name without one."""
+    m = re.search(r"_s(\d+)$", run)
+    return int(m.group(1)) if m else 1
 
 
 def seed_mean(values):
@@ -190,12 +197,22 @@ def seed_mean(values):
 
 
 def pooled(results):
-    """Per state point, in the order of first appearance: the seeds' runs pooled (module doc)."""
+    """Per state point, in the order of first appearance: the seeds' runs pooled (module doc).
+    Raises ValueError where two runs of a point have the same seed (e.g. <point> and <point>_s1,
+    or the same point of two series) or the runs of a point end at different times."""
     groups = {}
     for r in results:
         groups.setdefault(point_of(r["run"]), []).append(r)
     out = []
     for point, rs in groups.items():
+        seeds = [seed_of(r["run"]) for r in rs]
+        if len(set(seeds)) != len(seeds):
+            raise ValueError(f"state point {point}: two runs of the same seed ({', '.join(r['run'] for r in rs)}; "
+                             f"a name without _s<seed> is seed 1): check them in separate calls")
+        if len({r["t_end"] for r in rs}) > 1:
+            ends = ", ".join(f"{r['run']} {r['t_end']:g} s" for r in rs)
+            raise ValueError(f"state point {point}: its runs end at different times ({ends}): "
+                             f"seeds pool only over the same span")
         row = {"point": point, "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
                "runs": [r["run"] for r in rs], "t_end": sorted({r["t_end"] for r in rs}),
                "verdicts": sorted({r["verdict"] for r in rs})}
@@ -208,18 +225,21 @@ def pooled(results):
             "contact_peak": [r["contact_peak"] for r in rs]}
         for k, v in quantities.items():
             m, e, n = seed_mean(v)
-            row[k] = {"mean": m, "seed_error": e, "n": n, "per_seed": v}
+            row[k] = {"mean": m if n else None, "seed_error": e, "n": n,
+                      "per_seed": [x if x is not None and x == x else None for x in v]}
         out.append(row)
     return out
 
 
-def fmt(q, scale=1.0, spec=".3g"):
-    """mean +- seed error (n), or the one value, or '-'."""
+def fmt(q, seeds, scale=1.0, spec=".3g"):
+    """mean +- seed error, or the one value, or '-'; with the number of seeds behind it where
+    that is fewer than the point's seeds (a value missing from some runs)."""
     if q["n"] == 0:
         return "-"
+    few = f" (n = {q['n']})" if q["n"] < seeds else ""
     if q["seed_error"] is None:
-        return f"{scale * q['mean']:{spec}} (1 seed)"
-    return f"{scale * q['mean']:{spec}} +- {scale * q['seed_error']:.2g}"
+        return f"{scale * q['mean']:{spec}}" + (few or " (1 seed)")
+    return f"{scale * q['mean']:{spec}} +- {scale * q['seed_error']:.2g}{few}"
 
 
 def pooled_markdown(rows):
@@ -229,9 +249,10 @@ def pooled_markdown(rows):
            "contact peak of g(R), last analysed frames | verdicts |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        n = r["seeds"]
         out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
-                   f"{fmt(r['T_h_large'])} | {fmt(r['T_h_small'])} | {fmt(r['rms_rel_large_end'], 1e3)} | {fmt(r['drift_end'], 1e3)} | "
-                   f"{fmt(r['D_large'], 1.0, '.2g')} | {fmt(r['contact_peak'], 1.0, '.3g')} | "
+                   f"{fmt(r['T_h_large'], n)} | {fmt(r['T_h_small'], n)} | {fmt(r['rms_rel_large_end'], n, 1e3)} | "
+                   f"{fmt(r['drift_end'], n, 1e3)} | {fmt(r['D_large'], n, 1.0, '.2g')} | {fmt(r['contact_peak'], n)} | "
                    f"{'; '.join(r['verdicts'])} |")
     return "\n".join(out) + "\n"
 
@@ -321,16 +342,30 @@ def main(argv=None):
             print(f"regime_check: {folder}: no summary.json (not a finished run)", file=sys.stderr)
             return 2
         results.append(check(folder))
+    need = {"run", "phi_l", "phi_s", "N_s", "t_end", "windows", "displacement", "verdict"}
     for path in args.add_results:
         try:
             earlier = json.load(open(path))
         except (OSError, ValueError) as e:
             print(f"regime_check: --add-results {path}: {e}", file=sys.stderr)
             return 2
+        if not isinstance(earlier, list) or not all(isinstance(r, dict) and need <= set(r) for r in earlier):
+            print(f"regime_check: --add-results {path}: not the output of --json (a list of runs, each with "
+                  f"{', '.join(sorted(need))})", file=sys.stderr)
+            return 2
         known = {r["run"] for r in results}
-        results += [dict(r, D_large=r.get("D_large", float("nan")), contact_peak=r.get("contact_peak"))
-                    for r in earlier if r["run"] not in known]
-    groups = pooled(results)
+        for r in earlier:
+            if r["run"] in known:
+                print(f"regime_check: --add-results {path}: {r['run']} is already here (a run directory or an "
+                      f"earlier file); the earlier one is kept", file=sys.stderr)
+                continue
+            results.append(dict(r, D_large=r.get("D_large", float("nan")), contact_peak=r.get("contact_peak")))
+            known.add(r["run"])
+    try:
+        groups = pooled(results)
+    except ValueError as e:
+        print(f"regime_check: {e}", file=sys.stderr)
+        return 2
     table = markdown(results)
     if any(g["seeds"] > 1 for g in groups):
         table += "\nSeeds pooled (mean +- seed error, the standard error of the mean over seeds):\n\n" + pooled_markdown(groups)

@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:10 L100:8 convention:2 regime_limits_long:5; do
+for s_n in ratio3:16 ratio4:8 bidisperse:11 bidisperse_separated:10 gamma250:10 L100:8 convention:2 regime_limits:4 regime_limits_long:5; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -100,7 +100,7 @@ g, one = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))[0]
 assert [(x['point'], x['seeds']) for x in g] == [('pl0.2_ps0.8', 2), ('pl0.55_ps0.6', 1)], g
 q = g[0]['rms_rel_large_end']
 assert q['n'] == 2 and q['seed_error'] == 0 and abs(q['mean'] - one['displacement'][-1]['rms_rel_1']) < 1e-15, q
-same = lambda a, b: a == b or (a != a and b != b)  # noqa: E731 (D is NaN for a run of too few frames)
+same = lambda a, b: a == b or (a is None and b != b)  # noqa: E731 (D: NaN for a run of too few frames, None pooled)
 assert same(g[0]['D_large']['mean'], one['D_large']) and g[1]['T_h_large']['seed_error'] is None, g
 PYEOF" "regime_check pooling seeds (rc $rc): $(tail -3 "$T/pool.out")"
 # ... and with seed 1 kept only as its results (--add-results: the JSON of the first check)
@@ -111,6 +111,12 @@ g = json.load(open(sys.argv[1]))
 assert [(x['point'], x['seeds'], x['runs']) for x in g] == [('pl0.2_ps0.8', 2, ['pl0.2_ps0.8_s2', 'pl0.2_ps0.8']), ('pl0.55_ps0.6', 1, ['pl0.55_ps0.6'])], g
 assert g[0]['drift_end']['n'] == 2 and g[0]['drift_end']['seed_error'] == 0, g[0]['drift_end']
 PYEOF" "regime_check --add-results (rc $rc): $(tail -3 "$T/pool2.out")"
+# ... refused: two runs of one seed (<point> is seed 1, so is <point>_s1), and a file not of --json
+cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s1"
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s1" > "$T/pool3.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'two runs of the same seed' '$T/pool3.out'" "regime_check pooled two runs of seed 1 (rc $rc): $(tail -2 "$T/pool3.out")"
+/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/pool2.json" > "$T/pool4.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'not the output of --json' '$T/pool4.out'" "regime_check took a pooled file as runs (rc $rc): $(tail -2 "$T/pool4.out")"
 /usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
 
@@ -310,13 +316,12 @@ PYEOF" "compare one run against two seeds (rc $rc): $(tail -5 "$T/compare.out")"
 mkdir -p "$T/st/singleB"
 sed 's/^pl0.2_ps0.8,/pl0.2_ps0.8_s2,/' "$T/st/single/windows.csv" > "$T/st/singleB/windows.csv"
 "${LR[@]}" compare --series seedA seedB --against single singleB --store "$T/st" --from 0.002 --to 0.005 > "$T/compare2.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/st/compare_seedA_seedB_vs_single_singleB_0.002-0.005.csv' <<'PYEOF'
+check "[ $rc -eq 0 ] && grep -q ' +- 0.050 / ' '$T/compare2.out' && /usr/bin/python3 - '$T/st/compare_seedA_seedB_vs_single_singleB_0.002-0.005.csv' <<'PYEOF'
 import csv, sys
 (c,) = list(csv.DictReader(open(sys.argv[1])))
 assert int(c['seeds']) == 2 and int(c['ref_seeds']) == 2, c
 assert abs(float(c['psi6_seed_err']) - 0.05) < 1e-9, c['psi6_seed_err']
-PYEOF
-grep -q ' +- 0.050 / ' '$T/compare2.out'" "compare two seeds against two (rc $rc): $(tail -5 "$T/compare2.out")"
+PYEOF" "compare two seeds against two (rc $rc): $(tail -5 "$T/compare2.out")"
 "${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
