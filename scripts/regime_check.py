@@ -26,7 +26,7 @@ standard error of the mean over seeds) of T_h per species over the run, of the l
 rms relative displacement and the collective drift at the end, of their diffusion constant D (a least-squares fit of the
 mean square relative displacement, <r^2> = 4 D t + c in two dimensions, over the last three
 quarters of the dumps, the first quarter left out as the transient from the start) and of the contact peak of
-g(R) (the largest g at R/d_l 0.90-1.15 in analysis/rdf.csv, where the run has been analysed);
+g(R) (the largest g at R/d_l 0.9-1.2 in analysis/rdf.csv, where the run has been analysed);
 --pooled-json writes it with each seed's values. --add-results pools in the runs of an earlier
 --json output whose folders are gone (kept only as their results): they join both tables and the
 JSON as they were; a run named as one already given is left out with a note. Two runs of one
