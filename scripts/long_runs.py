@@ -58,6 +58,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import reproduction as rp  # noqa: E402
+from run_names import SEED_SUFFIX, point_of, seed_of  # noqa: E402
 
 # what a bank holds of a run; its summary is banked as summary.partial.json even for a run that
 # had finished, so that a restored run is one the workflow continues, not one it takes as done
@@ -528,7 +529,7 @@ def status(args):
         cost = banked_cost(store, point, costs)
         spent.append(cost)
         print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])} {fmt(cost, 7)}")
-        groups.setdefault(re.sub(r"_s\d+$", "", point), []).append(v)
+        groups.setdefault(point_of(point), []).append(v)
     known = [c for c in spent if c is not None]
     print(f"\ncore-hours of the {len(known)} runs with a recorded cost: {sum(known):.2f} (each run's wall time since it "
           f"started, times its threads; {len(spent) - len(known)} without)")
@@ -587,7 +588,7 @@ def by_state_point(rows):
     """Windows grouped by state point (the point name without its _s<seed>), then by run."""
     groups = {}
     for r in rows:
-        groups.setdefault(re.sub(r"_s\d+$", "", r["point"]), {}).setdefault(r["point"], []).append(r)
+        groups.setdefault(point_of(r["point"]), {}).setdefault(r["point"], []).append(r)
     return groups
 
 
@@ -630,7 +631,7 @@ def plot(args):
                                       label=series if row == 0 and n == 0 else None)
         for point, rs in sorted(seeds.items()):
             rs = sorted(rs, key=lambda r: float(r["t0"]))
-            seed = re.search(r"_s(\d+)$", point)
+            seed = SEED_SUFFIX.search(point)
             label = f"seed {seed.group(1)}" if seed else (args.series if others else point)
             line, = axes[0][c].plot(mids(rs), values(rs, "psi6"), "o-", ms=3, label=label)
             axes[0][c].plot(mids(rs), values(rs, "psi6_null_p95"), "--", color=line.get_color(), lw=0.8)
@@ -1027,7 +1028,6 @@ def snapshots(args):
               f"with a dump from {t_from:g} s", file=sys.stderr)
         return 1
     states_ = sorted({(r[0], r[1]) for r in runs})
-    seed_of = lambda point: int(re.search(r"_s(\d+)$", point).group(1)) if re.search(r"_s(\d+)$", point) else 1
     seeds = sorted({seed_of(r[3]) for r in runs})
     tag = '_'.join(args.series)
     figs = {}

@@ -36,13 +36,13 @@ import argparse
 import csv
 import json
 import os
-import re
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "benchmarks", "lammps_scene"))
 import common  # noqa: E402
+from run_names import point_of, seed_of  # noqa: E402 (scripts/, this script's folder)
 
 
 def dump_frames(path):
@@ -175,17 +175,6 @@ def contact_peak(folder):
         return None
     import reproduction  # noqa: E402 (scripts/; loads matplotlib, so only where there is a g(R) to read)
     return reproduction.rdf_peaks(os.path.join(folder, "analysis"))["g_contact"]
-
-
-def point_of(run):
-    """The state point of a run name: the name less a trailing _s<seed>."""
-    return re.sub(r"_s\d+$", "", run)
-
-
-def seed_of(run):
-    """The seed of a run name: its trailing _s<seed>, 1 for a name without one."""
-    m = re.search(r"_s(\d+)$", run)
-    return int(m.group(1)) if m else 1
 
 
 def seed_mean(values):
