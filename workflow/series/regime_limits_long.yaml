@@ -18,3 +18,4 @@ points:
   - {name: pl0.2_ps0.4_s2, phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 300.0, seed: 2}
   - {name: pl0.2_ps0.6_s2, phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 300.0, seed: 2}
   - {name: pl0.2_ps0.6_s3, phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 300.0, seed: 3}
+  - {name: pl0.2_ps0.4_s3, phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 300.0, seed: 3}
