@@ -6,16 +6,17 @@ description: "ratio 4, binary, random start, L = 50 mm, Gamma = 25"
 # To 30 s (2026-12-22, docs/reproduction.md finding 4). Banked with their states (docs/reproduction/long/ratio4/):
 # (0.2, 0.8) and (0.55, 0.6) at 30 s, still coarsening there, and (0.2, 2.0) at 24.1 s (its run to 30 s, in
 # the next session, was banked windows-only: restored, the workflow gives its 24.1-30 s again bit for bit).
-# The other five were banked windows-only, so `all_ratio4` after a restore would run them again from t = 0.
+# Seed 1 of (0.2, 0.8) and (0.55, 0.6), whose clusters still coarsened at 30 s, continued to 60 s
+# from their banked states (session 18). The other five were banked windows-only, so `all_ratio4` after a restore would run them again from t = 0.
 defaults:
   dt: auto
   t_end: 30
 points:
-  - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.00075}
+  - {phi_large: 0.2,  phi_small: 0.8, d_small: 0.00075, t_end: 60}
   - {phi_large: 0.2,  phi_small: 1.2, d_small: 0.00075}
   - {phi_large: 0.2,  phi_small: 1.6, d_small: 0.00075}
   - {phi_large: 0.2,  phi_small: 2.0, d_small: 0.00075}
-  - {phi_large: 0.55, phi_small: 0.6, d_small: 0.00075}
+  - {phi_large: 0.55, phi_small: 0.6, d_small: 0.00075, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.8, d_small: 0.00075}
   - {phi_large: 0.55, phi_small: 1.0, d_small: 0.00075}
   - {phi_large: 0.55, phi_small: 1.2, d_small: 0.00075}
