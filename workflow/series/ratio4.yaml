@@ -21,7 +21,8 @@ points:
   - {phi_large: 0.55, phi_small: 1.0, d_small: 0.00075}
   - {phi_large: 0.55, phi_small: 1.2, d_small: 0.00075}
 # Seed 2 (issue 12, a seed error on every claim row; session 18), each its own placement of both
-# species, 30 s, at seven of the eight points: (0.2, 2.0) (1.76 core-h for seed 1) did not fit the session.
+# species, 30 s, at seven of the eight points ((0.2, 2.0), 1.76 core-h for seed 1, did not fit the session);
+# (0.2, 0.8) and (0.55, 0.6) to 60 s, as seed 1. Banked windows-only, except those two (states at 60 s).
   - {name: pl0.2_ps0.8_s2,  phi_large: 0.2,  phi_small: 0.8, d_small: 0.00075, seed: 2, t_end: 60}
   - {name: pl0.2_ps1.2_s2,  phi_large: 0.2,  phi_small: 1.2, d_small: 0.00075, seed: 2}
   - {name: pl0.2_ps1.6_s2,  phi_large: 0.2,  phi_small: 1.6, d_small: 0.00075, seed: 2}
