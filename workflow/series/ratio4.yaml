@@ -4,7 +4,7 @@ description: "ratio 4, binary, random start, L = 50 mm, Gamma = 25"
 # dt: auto, the largest step whose pair and wall impacts stay within 1% of the dt -> 0 limit for
 # the shortest contact (0.75 mm spheres: --dt auto gives 3.10e-7 s; docs/accuracy.md); 4e-7 s is that step for 1 mm spheres only.
 # To 30 s (2026-12-22, docs/reproduction.md finding 4). Banked with their states (docs/reproduction/long/ratio4/):
-# (0.2, 0.8) and (0.55, 0.6) at 30 s, still coarsening there, and (0.2, 2.0) at 24.1 s (its run to 30 s, in
+# (0.2, 0.8) and (0.55, 0.6), still coarsening at 30 s (now at 60 s, below), and (0.2, 2.0) at 24.1 s (its run to 30 s, in
 # the next session, was banked windows-only: restored, the workflow gives its 24.1-30 s again bit for bit).
 # Seed 1 of (0.2, 0.8) and (0.55, 0.6), whose clusters still coarsened at 30 s, continued to 60 s
 # from their banked states (session 18). The other five were banked windows-only, so `all_ratio4` after a restore would run them again from t = 0.

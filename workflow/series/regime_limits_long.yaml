@@ -7,11 +7,11 @@
 # Judged by scripts/regime_check.py as regime_limits. Ratio 3, L = 50 mm, Gamma = 25, lammps-2021.
 #
 # Seeds (issue 12, a seed error on every claim row): the first two rows are seed 1 (the default),
-# run in session 16 and named without a suffix; seeds 2 (both points) and 3 (0.6 only: 0.4's
-# seed 3 did not fit session 17) follow as rows of their own (_s2, _s3), each its own placement
+# run in session 16 and named without a suffix; seeds 2 (both points) and 3 (0.6 in session 17,
+# 0.4 in session 18) follow as rows of their own (_s2, _s3), each its own placement
 # of both species. scripts/regime_check.py pools a point's seeds (a run directory's name less its
 # _s<seed>) into a mean and its seed error.
-description: "regime limits below phi_2D = 1, prolonged: (0.2, 0.4), (0.2, 0.6) for 300 s, 2-3 seeds"
+description: "regime limits below phi_2D = 1, prolonged: (0.2, 0.4), (0.2, 0.6) for 300 s, 3 seeds"
 points:
   - {phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 300.0}
   - {phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 300.0}
