@@ -9,11 +9,16 @@
 # (0.55, 1.2) has a second seed (issue 12, a seed error on every claim row; session 17), named _s2
 # with seed 2, its own placement of both species; its seed 1 run is kept as its regime_check
 # results (docs/reproduction/regime_limits.json), which regime_check.py --add-results pools with it.
-description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 5 s (2 seeds)"
+# Session 19 (2026-12-24) reran both (0.55, 1.2) seeds from 0 to 15 s (their 5 s states were not kept;
+# the runs are deterministic, so their first 5 s are the documented ones) and added seed 3 (_s3), to
+# decide "jam and drift collectively" over a longer time; step path as before (the skip path is only
+# ~10% faster at this dense point: 49 s against 55 s for 0.3 s from the start, one core, idle).
+description: "regime limits: (0.2, 0.4), (0.2, 0.6) for 10 s, (0.55, 1.2) for 15 s (3 seeds)"
 defaults:
   free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)
 points:
   - {phi_large: 0.2,  phi_small: 0.4, d_small: 0.001, t_end: 10.0}
   - {phi_large: 0.2,  phi_small: 0.6, d_small: 0.001, t_end: 10.0}
-  - {phi_large: 0.55, phi_small: 1.2, d_small: 0.001}
-  - {name: pl0.55_ps1.2_s2, phi_large: 0.55, phi_small: 1.2, d_small: 0.001, seed: 2}
+  - {phi_large: 0.55, phi_small: 1.2, d_small: 0.001, t_end: 15.0}
+  - {name: pl0.55_ps1.2_s2, phi_large: 0.55, phi_small: 1.2, d_small: 0.001, seed: 2, t_end: 15.0}
+  - {name: pl0.55_ps1.2_s3, phi_large: 0.55, phi_small: 1.2, d_small: 0.001, seed: 3, t_end: 15.0}
