@@ -2,7 +2,9 @@
 """Frozen, fluid or drifting? The paper's regime limits (Nakai & Yoshii, Sec. 2) and the
 one-size control, judged from a run's dump and series:
 
-- horizontal temperature T_h per species in windows of the run (series.csv);
+- horizontal temperature T_h per species in windows of the run (series.csv), and over the whole
+  dumped interval balanced over the phase of the drive (phase_balanced: series.csv is a
+  stroboscope of the vibration, below);
 - xy displacements from the first dump frame, unwrapped frame to frame (minimum image), split
   into the collective drift D(t) (the mean displacement of all spheres) and the rms displacement
   relative to it, per species: a horizontal absorbing state has T_h -> 0 and relative
@@ -124,6 +126,29 @@ def series_windows(path, edges):
     return out
 
 
+def phase_balanced(path, t0, omega, bins=10):
+    """T_h_large and T_h_small over t >= t0 (series.csv), averaged per phase of the drive
+    (omega t mod 2 pi, in `bins` equal bins) and then over the bins that hold samples; and how many
+    bins do. Why: series.csv holds instantaneous values every sample_every steps, and the workflow's
+    10^5 steps of 4e-7 s are 5.666 periods of Omega = 890 rad/s: a stroboscope at three phases of
+    the drive, drifting through the cycle by one period in about 52 s. In a dense slab T_h of the
+    large spheres depends on the phase by a factor of about 6 (two peaks a cycle, the impacts on the
+    two walls; at (0.55, 1.2) 5e-4 to 3.3e-3 m^2/s^2), so a plain mean over a few seconds is the mean
+    of the phases that happened to be sampled, the same in every seed. With every bin sampled the
+    balanced mean is the time average up to the variation within a bin; with bins missing it is
+    not, hence the count."""
+    rows = [r for r in csv.DictReader(open(path)) if float(r["time"]) >= t0 - 1e-12]
+    if not rows:
+        return {"large": float("nan"), "small": float("nan"), "bins_covered": 0, "bins": bins}
+    t = np.array([float(r["time"]) for r in rows])
+    k = np.minimum((np.mod(omega * t / (2 * np.pi), 1.0) * bins).astype(int), bins - 1)
+    out = {"bins_covered": int(len(set(k.tolist()))), "bins": bins}
+    for name in ("large", "small"):
+        v = np.array([float(r[f"T_h_{name}"]) for r in rows])
+        out[name] = float(np.mean([v[k == b].mean() for b in range(bins) if (k == b).any()]))
+    return out
+
+
 def verdict(disp, wins, d_large):
     """frozen / drifting / fluid, from the last half of the run (docs/reproduction.md)."""
     if len(disp) < 3:
@@ -162,6 +187,7 @@ def check(folder):
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
             "verdict": verdict(disp, wins, float(p["d_large"])),
+            "T_h_phase_balanced": phase_balanced(os.path.join(folder, "series.csv"), t0, float(p["omega"])),
             "D_large": diffusion, "contact_peak": contact_peak(folder),
             "t0": t0,
             "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp]}}
@@ -208,6 +234,7 @@ def pooled(results):
         quantities = {
             "T_h_large": [float(np.mean([w["T_h_large"] for w in r["windows"]])) for r in rs],
             "T_h_small": [float(np.mean([w["T_h_small"] for w in r["windows"]])) if r["N_s"] else None for r in rs],
+            "T_h_large_phase_balanced": [(r.get("T_h_phase_balanced") or {}).get("large") for r in rs],
             "rms_rel_large_end": [r["displacement"][-1].get("rms_rel_1") for r in rs],
             "drift_end": [r["displacement"][-1].get("drift") for r in rs],
             "D_large": [r["D_large"] for r in rs],
@@ -233,14 +260,15 @@ def fmt(q, seeds, scale=1.0, spec=".3g"):
 
 def pooled_markdown(rows):
     out = ["| state point | seeds | t_end [s] | T_h large over the run [m^2/s^2] | T_h small | "
-           "rms relative xy displacement of the large spheres at the end [mm] | collective drift at the end [mm] | "
+           "T_h large, balanced over the drive's phase | rms relative xy displacement of the large spheres at the end [mm] | collective drift at the end [mm] | "
            "D of the large spheres [m^2/s] | "
            "contact peak of g(R), last analysed frames | verdicts |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         n = r["seeds"]
         out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
-                   f"{fmt(r['T_h_large'], n)} | {fmt(r['T_h_small'], n)} | {fmt(r['rms_rel_large_end'], n, 1e3)} | "
+                   f"{fmt(r['T_h_large'], n)} | {fmt(r['T_h_small'], n)} | {fmt(r['T_h_large_phase_balanced'], n)} | "
+                   f"{fmt(r['rms_rel_large_end'], n, 1e3)} | "
                    f"{fmt(r['drift_end'], n, 1e3)} | {fmt(r['D_large'], n, 1.0, '.2g')} | {fmt(r['contact_peak'], n)} | "
                    f"{'; '.join(r['verdicts'])} |")
     return "\n".join(out) + "\n"
@@ -248,14 +276,17 @@ def pooled_markdown(rows):
 
 def markdown(results):
     out = ["| run | (phi_l, phi_s) | kick [m/s] | T_h large per quarter [m^2/s^2] | T_h small per quarter | "
+           "T_h large / small over the run, balanced over the drive's phase (phase bins sampled) | "
            "large spheres: rms xy displacement from the start to the first frame (nearest image, a lower bound) [mm] | "
            "rms relative xy displacement of the large spheres from the first frame, at the end of each quarter [mm] | collective drift at the end [mm] | verdict |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         th_l = ", ".join(f"{w['T_h_large']:.2g}" for w in r["windows"])
         th_s = ", ".join(f"{w['T_h_small']:.2g}" for w in r["windows"]) if r["N_s"] else "-"
         dl = ", ".join(f"{1e3 * d.get('rms_rel_1', float('nan')):.3g}" for d in r["displacement"][1:])
-        out.append(f"| {r['run']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['init_speed']:g} | {th_l} | {th_s} | "
+        pb = r.get("T_h_phase_balanced")  # absent from results written before it existed (--add-results)
+        pb = (f"{pb['large']:.2g} / " + (f"{pb['small']:.2g}" if r["N_s"] else "-") + f" ({pb['bins_covered']} of {pb['bins']})") if pb else "-"
+        out.append(f"| {r['run']} | ({r['phi_l']:g}, {r['phi_s']:g}) | {r['init_speed']:g} | {th_l} | {th_s} | {pb} | "
                    f"{1e3 * r['start_displacement_large']:.3g} | {dl} | "
                    f"{1e3 * r['displacement'][-1]['drift']:.3g} | {r['verdict']} |")
     return "\n".join(out) + "\n"

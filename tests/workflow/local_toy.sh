@@ -88,6 +88,8 @@ for x in r:
     assert len(x['windows']) == 4 and len(x['displacement']) == 5 and x['verdict'], x
     assert 'curves' not in x and 't0' not in x, sorted(x)
     assert x['start_displacement_large'] >= 0, x['start_displacement_large']
+    pb = x['T_h_phase_balanced']
+    assert pb['bins'] == 10 and 1 <= pb['bins_covered'] <= 10 and pb['large'] > 0, pb
 PYEOF" "regime_check on the toy runs (rc $rc): $(tail -3 "$T/regime.out")"
 # Seeds pooled: a copy of one toy run named as its second seed pools with it into one state point of
 # two seeds (identical copies: seed error 0, mean the run's own value); the other point stays alone.
@@ -119,6 +121,33 @@ check "[ $rc -eq 2 ] && grep -q 'two runs of the same seed' '$T/pool3.out'" "reg
 check "[ $rc -eq 2 ] && grep -q 'not the output of --json' '$T/pool4.out'" "regime_check took a pooled file as runs (rc $rc): $(tail -2 "$T/pool4.out")"
 /usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
+# The phase-balanced T_h against a series with a known time average: T_h = T0 (1 + 0.8 cos 3 Omega t)
+# sampled as the workflow samples (every 0.04 s at Omega = 890 rad/s: three phases of the drive,
+# to which a third harmonic is a constant, drifting through the cycle by one period in ~52 s). Over
+# 1-25 s every phase bin is sampled, unevenly: a plain mean reads 0.84 T0, the balanced one T0
+# within 5% (0.955: the variation within a bin); over 1-4.5 s a plain mean reads 0.28 T0, and the
+# balanced one there says that only some bins were sampled.
+/usr/bin/python3 - "$SRC/scripts" "$T/strobe.csv" > "$T/strobe.out" 2>&1 <<'PYEOF'; rc=$?
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import regime_check
+t = 0.04 * np.arange(25, 626)
+T = 1e-3 * (1 + 0.8 * np.cos(3 * 890.0 * t - 0.6 * np.pi))
+with open(sys.argv[2], "w") as f:
+    f.write("time,T_h_large,T_h_small\n")
+    f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t, T))
+pb = regime_check.phase_balanced(sys.argv[2], 1.0, 890.0)
+assert pb["bins_covered"] == 10 and abs(pb["large"] / 1e-3 - 1) < 0.05 and abs(pb["small"] / 2e-3 - 1) < 0.05, pb
+assert abs(T.mean() / 1e-3 - 1) > 0.1, T.mean()  # uneven sampling: what the balancing corrects
+short = t <= 4.5 + 1e-9
+assert abs(T[short].mean() / 1e-3 - 1) > 0.5, T[short].mean()  # the stroboscope this guards against
+with open(sys.argv[2], "w") as f:
+    f.write("time,T_h_large,T_h_small\n")
+    f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t[short], T[short]))
+assert regime_check.phase_balanced(sys.argv[2], 1.0, 890.0)["bins_covered"] < 10
+PYEOF
+check "[ $rc -eq 0 ]" "regime_check.phase_balanced (rc $rc): $(tail -3 "$T/strobe.out")"
 
 # 3. Finished points are not rerun.
 stamp0=$(stat -c %y "$T/a/runs/toy2/pl0.2_ps0.8/summary.json" 2>/dev/null)
