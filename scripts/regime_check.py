@@ -131,7 +131,7 @@ def phase_balanced(path, t0, omega, bins=10):
     (omega t mod 2 pi, in `bins` equal bins) and then over the bins that hold samples; and how many
     bins do. Why: series.csv holds instantaneous values every sample_every steps, and the workflow's
     10^5 steps of 4e-7 s are 5.666 periods of Omega = 890 rad/s: a stroboscope at three phases of
-    the drive, drifting through the cycle by one period in about 52 s. In a dense slab T_h of the
+    the drive, drifting through the cycle by one period in about 53 s. In a dense slab T_h of the
     large spheres depends on the phase by a factor of about 6 (two peaks a cycle, the impacts on the
     two walls; at (0.55, 1.2) 5e-4 to 3.3e-3 m^2/s^2), so a plain mean over a few seconds is the mean
     of the phases that happened to be sampled, the same in every seed. With every bin sampled the

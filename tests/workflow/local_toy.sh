@@ -123,7 +123,7 @@ check "[ $rc -eq 2 ] && grep -q 'not the output of --json' '$T/pool4.out'" "regi
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
 # The phase-balanced T_h against a series with a known time average: T_h = T0 (1 + 0.8 cos 3 Omega t)
 # sampled as the workflow samples (every 0.04 s at Omega = 890 rad/s: three phases of the drive,
-# to which a third harmonic is a constant, drifting through the cycle by one period in ~52 s). Over
+# to which a third harmonic is a constant, drifting through the cycle by one period in ~53 s). Over
 # 1-25 s every phase bin is sampled, unevenly: a plain mean reads 0.84 T0, the balanced one T0
 # within 5% (0.955: the variation within a bin); over 1-4.5 s a plain mean reads 0.28 T0, and the
 # balanced one there says that only some bins were sampled.
