@@ -12,7 +12,8 @@
 # Session 19 (2026-12-24) reran both (0.55, 1.2) seeds from 0 to 15 s (their 5 s states were not kept;
 # seed 2's first 5 s reproduce its documented ones exactly; seed 1's do not: it was run on 2026-12-16,
 # before the step path renumbers the spheres in cell order by default (2026-12-20), which changes the
-# order of the force sums, so the new seed 1 is another trajectory from the same start) and added seed 3 (_s3), to
+# order of the force sums, so the new seed 1 is another trajectory from the same start; with
+# --spatial-order 0 the old one comes back, checked at 1 s) and added seed 3 (_s3), to
 # decide "jam and drift collectively" over a longer time (their states at 15 s are banked in
 # docs/reproduction/long/regime_limits/: long_runs.py restore, then a higher t_end); step path as before (the skip path is only
 # ~10% faster at this dense point: 49 s against 55 s for 0.3 s from the start, one core, idle).
