@@ -113,9 +113,14 @@ def start_displacement(folder, first_frame):
     return float(np.sqrt((d[sel] ** 2).sum(axis=1).mean())) if sel.any() else float("nan")
 
 
-def series_windows(path, edges):
-    """Means of T_h_large, T_h_small, contacts_per_particle over [edges[k], edges[k+1])."""
-    rows = list(csv.DictReader(open(path)))
+def read_series(path):
+    """The rows of a run's series.csv (dicts of strings), read once for every use of a run."""
+    return list(csv.DictReader(open(path)))
+
+
+def series_windows(rows, edges):
+    """Means of T_h_large, T_h_small, contacts_per_particle over [edges[k], edges[k+1]) of the
+    rows of read_series."""
     out = []
     for a, b in zip(edges[:-1], edges[1:]):
         sel = [r for r in rows if a - 1e-12 <= float(r["time"]) < b - 1e-12] or \
@@ -126,8 +131,8 @@ def series_windows(path, edges):
     return out
 
 
-def phase_balanced(path, t0, omega, bins=10):
-    """T_h_large and T_h_small over t >= t0 (series.csv), averaged per phase of the drive
+def phase_balanced(rows, t0, omega, bins=10):
+    """T_h_large and T_h_small over t >= t0 (rows of read_series), averaged per phase of the drive
     (omega t mod 2 pi, in `bins` equal bins) and then over the bins that hold samples; and how many
     bins do. Why: series.csv holds instantaneous values every sample_every steps, and the workflow's
     10^5 steps of 4e-7 s are 5.666 periods of Omega = 890 rad/s: a stroboscope at three phases of
@@ -137,15 +142,16 @@ def phase_balanced(path, t0, omega, bins=10):
     of the phases that happened to be sampled, the same in every seed. With every bin sampled the
     balanced mean is the time average up to the variation within a bin; with bins missing it is
     not, hence the count."""
-    rows = [r for r in csv.DictReader(open(path)) if float(r["time"]) >= t0 - 1e-12]
+    rows = [r for r in rows if float(r["time"]) >= t0 - 1e-12]
     if not rows:
         return {"large": float("nan"), "small": float("nan"), "bins_covered": 0, "bins": bins}
     t = np.array([float(r["time"]) for r in rows])
     k = np.minimum((np.mod(omega * t / (2 * np.pi), 1.0) * bins).astype(int), bins - 1)
-    out = {"bins_covered": int(len(set(k.tolist()))), "bins": bins}
+    count = np.bincount(k, minlength=bins)
+    out = {"bins_covered": int((count > 0).sum()), "bins": bins}
     for name in ("large", "small"):
         v = np.array([float(r[f"T_h_{name}"]) for r in rows])
-        out[name] = float(np.mean([v[k == b].mean() for b in range(bins) if (k == b).any()]))
+        out[name] = float((np.bincount(k, v, bins)[count > 0] / count[count > 0]).mean())
     return out
 
 
@@ -177,7 +183,8 @@ def check(folder):
     n = 4
     t0 = disp[0]["t"] if disp else float(p["t_sample"])
     edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
-    wins = series_windows(os.path.join(folder, "series.csv"), edges)
+    series = read_series(os.path.join(folder, "series.csv"))
+    wins = series_windows(series, edges)
     at = lambda t: min(disp, key=lambda r: abs(r["t"] - t)) if disp else {"drift": float("nan")}  # noqa: E731
     late = [r for r in disp if r["t"] >= edges[1] - 1e-9 and "rms_rel_1" in r]
     diffusion = float(np.polyfit([r["t"] for r in late], [r["rms_rel_1"] ** 2 for r in late], 1)[0] / 4) \
@@ -187,7 +194,7 @@ def check(folder):
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
             "verdict": verdict(disp, wins, float(p["d_large"])),
-            "T_h_phase_balanced": phase_balanced(os.path.join(folder, "series.csv"), t0, float(p["omega"])),
+            "T_h_phase_balanced": phase_balanced(series, t0, float(p["omega"])),
             "D_large": diffusion, "contact_peak": contact_peak(folder),
             "t0": t0,
             "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp]}}
@@ -304,7 +311,7 @@ def plot(folders, results, path):
         lab = f"{r['run']} ({r['phi_l']:g}, {r['phi_s']:g})"
         edges = [r["t0"] + j for j in range(int(r["t_end"] - r["t0"]) + 1)]
         if len(edges) > 1:
-            w = series_windows(os.path.join(folder, "series.csv"), edges)
+            w = series_windows(read_series(os.path.join(folder, "series.csv")), edges)
             mid = [e + 0.5 for e in edges[:-1]]
             a.semilogy(mid, [x["T_h_large"] for x in w], "-", color=c, label=f"{lab}, large")
             if r["N_s"]:

@@ -134,18 +134,22 @@ sys.path.insert(0, sys.argv[1])
 import regime_check
 t = 0.04 * np.arange(25, 626)
 T = 1e-3 * (1 + 0.8 * np.cos(3 * 890.0 * t - 0.6 * np.pi))
-with open(sys.argv[2], "w") as f:
-    f.write("time,T_h_large,T_h_small\n")
-    f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t, T))
-pb = regime_check.phase_balanced(sys.argv[2], 1.0, 890.0)
+
+
+def balanced(sel):
+    """phase_balanced of the samples sel, written to and read back from a series.csv"""
+    with open(sys.argv[2], "w") as f:
+        f.write("time,T_h_large,T_h_small\n")
+        f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t[sel], T[sel]))
+    return regime_check.phase_balanced(regime_check.read_series(sys.argv[2]), 1.0, 890.0)
+
+
+pb = balanced(t > 0)
 assert pb["bins_covered"] == 10 and abs(pb["large"] / 1e-3 - 1) < 0.05 and abs(pb["small"] / 2e-3 - 1) < 0.05, pb
 assert abs(T.mean() / 1e-3 - 1) > 0.1, T.mean()  # uneven sampling: what the balancing corrects
 short = t <= 4.5 + 1e-9
 assert abs(T[short].mean() / 1e-3 - 1) > 0.5, T[short].mean()  # the stroboscope this guards against
-with open(sys.argv[2], "w") as f:
-    f.write("time,T_h_large,T_h_small\n")
-    f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t[short], T[short]))
-assert regime_check.phase_balanced(sys.argv[2], 1.0, 890.0)["bins_covered"] < 10
+assert balanced(short)["bins_covered"] < 10
 PYEOF
 check "[ $rc -eq 0 ]" "regime_check.phase_balanced (rc $rc): $(tail -3 "$T/strobe.out")"
 
