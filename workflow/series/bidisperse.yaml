@@ -19,3 +19,11 @@ points:
 # orders by 20-40 s: does the bidisperse mixture stay disordered in both seeds?
   - {name: pl0.55_ps0.7_s2, phi_large: 0.55, phi_small: 0.7, d_small: 0.001, size_spread: 0.1, init: random, t_end: 45, seed: 2}
   - {name: pl0.55_ps0.8_s2, phi_large: 0.55, phi_small: 0.8, d_small: 0.001, size_spread: 0.1, init: random, t_end: 45, seed: 2}
+# A second seed at the other seven points (session 20), to give the segregation trend seed errors.
+  - {name: pl0.2_ps0.8_s2, phi_large: 0.2,  phi_small: 0.8, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.2_ps0.9_s2, phi_large: 0.2,  phi_small: 0.9, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.2_ps1_s2, phi_large: 0.2,  phi_small: 1.0, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.2_ps1.2_s2, phi_large: 0.2,  phi_small: 1.2, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.55_ps0.45_s2, phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.55_ps0.5_s2, phi_large: 0.55, phi_small: 0.5, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
+  - {name: pl0.55_ps0.6_s2, phi_large: 0.55, phi_small: 0.6, d_small: 0.001, size_spread: 0.1, init: random, t_end: 30, seed: 2}
