@@ -20,6 +20,8 @@ every window of its dump so far (one CSV row per window). The dumps themselves a
     python3 scripts/long_runs.py adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1 ...
                                                                 # a finished run goes on in another series
     python3 scripts/long_runs.py compare --series L100 --against seeds --from 5 --to 10   # same state as the seeds?
+    python3 scripts/long_runs.py meet --series bidisperse_separated --against bidisperse --from 10 --to 30
+                                                                # when does the separated start reach the random one?
 
 restore unpacks a banked state into runs/<series>/<point>/ where the run there is older or
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs (the
@@ -916,6 +918,104 @@ def compare(args):
     return 0
 
 
+def blocks(rows, width, key, t_from=None, t_to=None):
+    """(t0, t1, mean of key) over the successive blocks [k B, (k + 1) B) of width B whose windows
+    are all banked (inside [t_from, t_to] where given), in time order."""
+    by_block = {}
+    for r in rows_inside(rows, t_from, t_to):
+        t0, t1 = float(r["t0"]), float(r["t1"])
+        k = math.floor(t0 / width + 1e-9)
+        if t1 <= (k + 1) * width + 1e-9 and r.get(key) not in (None, ""):
+            by_block.setdefault(k, []).append((t1 - t0, float(r[key])))
+    out = []
+    for k, v in sorted(by_block.items()):
+        if abs(sum(w for w, _ in v) - width) < 1e-6:  # whole blocks only
+            out.append((k * width, (k + 1) * width, sum(w * x for w, x in v) / width))
+    return out
+
+
+def met_from(test_blocks, lo, hi):
+    """The start of the first block from which every block of the run lies in [lo, hi], or None."""
+    start = None
+    for t0, _, v in test_blocks:
+        if lo <= v <= hi:
+            start = t0 if start is None else start
+        else:
+            start = None
+    return start
+
+
+def meet(args):
+    """When does each run of --series (e.g. the separated start) reach the state of --against (the
+    random start) at the same state point? The reference is the range of --key (large-large
+    contacts per large sphere by default) over the --block s blocks of every run of --against
+    inside [--from, --to], widened by --tolerance on each side; a run has met it from the first
+    block after which all its blocks lie inside (docs/reproduction.md, finding 5). Per state point
+    with two or more runs of --series: the mean meeting time and the mean of the last block, each
+    with its seed error. Writes <store>/meet_<series>_vs_<against>_<from>-<to>.csv, prints a
+    markdown table."""
+    key, width, tol = args.key, args.block, args.tolerance
+    def runs_of(series_list):
+        out = {}
+        for series in series_list:
+            for point, rs in by_state_point(read_windows(os.path.join(args.store, series, "windows.csv"))).items():
+                m = POINT_NAME.match(point)
+                if m:
+                    for run, rows in rs.items():
+                        out.setdefault((float(m.group(1)), float(m.group(2))), {})[f"{series}/{run}"] = rows
+        return out
+    tests, refs = runs_of(args.series), runs_of(args.against)
+    rows, pooled = [], []
+    for state, runs in sorted(tests.items()):
+        ref_blocks = {run: blocks(r, width, key, args.t_from, args.t_to) for run, r in sorted(refs.get(state, {}).items())}
+        need = len(whole_windows(args.t_from, args.t_to, width))
+        ref_blocks = {run: b for run, b in ref_blocks.items() if len(b) == need}
+        if not ref_blocks:
+            print(f"({state[0]:g}, {state[1]:g}): no run of {', '.join(args.against)} has its {need} blocks of {width:g} s "
+                  f"in {args.t_from:g}-{args.t_to:g} s; left out")
+            continue
+        values = [v for b in ref_blocks.values() for _, _, v in b]
+        lo, hi = min(values) * (1 - tol), max(values) * (1 + tol)
+        met, last = [], []
+        for run, r in sorted(runs.items()):
+            b = blocks(r, width, key)
+            if not b:
+                print(f"{run}: no whole block of {width:g} s; left out")
+                continue
+            t = met_from(b, lo, hi)
+            rows.append({"phi_l": state[0], "phi_s": state[1], "run": run, "ref_runs": len(ref_blocks),
+                         "ref_min": min(values), "ref_max": max(values), "lo": lo, "hi": hi,
+                         "first_block": b[0][0], "t_reached": b[-1][1], "last_block": b[-1][2],
+                         "met_from": t if t is not None else math.nan, "blocks_after": sum(1 for t0, _, _ in b if t is not None and t0 >= t)})
+            met.append(t)
+            last.append(b[-1][2])
+        if len(last) >= 2:
+            m_last, e_last = seed_mean(last)
+            m_met, e_met = seed_mean(met) if all(t is not None for t in met) else (math.nan, math.nan)
+            pooled.append((state, len(last), sum(t is not None for t in met), m_met, e_met, m_last, e_last))
+    if not rows:
+        raise SystemExit(f"long_runs.py: no state point of {', '.join(args.series)} has a reference in "
+                         f"{', '.join(args.against)} over {args.t_from:g}-{args.t_to:g} s")
+    base = os.path.join(args.store, f"meet_{'_'.join(args.series)}_vs_{'_'.join(args.against)}_{args.t_from:g}-{args.t_to:g}")
+    write_rows(base + ".csv", list(rows[0]), rows)
+    print(f"{key} over {width:g} s blocks; reference: the blocks of {', '.join(args.against)} over {args.t_from:g}-{args.t_to:g} s, "
+          f"widened by {tol:g}; met from the first block after which every block lies inside")
+    print("| (phi_l, phi_s) | run | reference range (runs) | last block (to) | met from |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        met_text = (f"{r['met_from']:g}-{r['met_from'] + width:g} s ({r['blocks_after']} block{'s' if r['blocks_after'] != 1 else ''})" if math.isfinite(r["met_from"])
+                    else "not met")
+        print(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['run']} | {r['ref_min']:.3f}-{r['ref_max']:.3f} ({r['ref_runs']}) | "
+              f"{r['last_block']:.3f} ({r['t_reached']:g} s) | {met_text} |")
+    if pooled:
+        print("\nseeds pooled: mean +- seed error")
+        for state, n, n_met, m_met, e_met, m_last, e_last in pooled:
+            met_text = f"met from {m_met:.1f} +- {e_met:.1f} s" if math.isfinite(m_met) else f"{n_met} of {n} met"
+            print(f"({state[0]:g}, {state[1]:g}): {n} runs, last block {m_last:.3f} +- {e_last:.3f}, {met_text}")
+    print(f"wrote {base}.csv")
+    return 0
+
+
 def curves_on_one_grid(curves, state):
     """(R grid, array of g, one row per run) of the (name, R, g) curves of one state point; runs
     whose g(R) lie on different R grids stop the command."""
@@ -1063,7 +1163,7 @@ def snapshots(args):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("command", choices=("bank", "restore", "adopt", "status", "plot", "table", "states", "rdf", "snapshots",
-                                        "compare"))
+                                        "compare", "meet"))
     ap.add_argument("--series", required=True, nargs="+", help="one series; states, rdf, snapshots and compare take several")
     ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots, compare (and table, optionally): start of the span [s]")
     ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots, compare (and table, optionally): end of the span [s]")
@@ -1081,18 +1181,23 @@ def main(argv=None):
     ap.add_argument("--profile", help="adopt: the workflow profile the runs ran under (e.g. toy)")
     ap.add_argument("--against", nargs="+", help="compare: the reference series (two or more seeds per state point); "
                     "plot: series whose runs of the same state points are drawn beside")
+    ap.add_argument("--key", default="ll_contacts", help="meet: the window column compared (default: large-large contacts)")
+    ap.add_argument("--block", type=float, default=5.0, help="meet: block width [s], a whole number of windows")
+    ap.add_argument("--tolerance", type=float, default=0.1, help="meet: the reference range widened by this fraction on each side")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)
     if args.window <= 0:
         ap.error(f"--window {args.window} must be > 0")
     if args.every < 1:
         ap.error(f"--every {args.every} must be >= 1")
-    if args.command in ("states", "rdf", "snapshots", "compare"):
+    if args.command in ("states", "rdf", "snapshots", "compare", "meet"):
         if args.t_from is None or args.t_to is None or not args.t_to > args.t_from >= 0:
             ap.error(f"{args.command} needs --from and --to with 0 <= from < to (got {args.t_from}, {args.t_to})")
-        if args.command == "compare" and (not args.against or set(args.against) & set(args.series)):
-            ap.error("compare needs --against: reference series other than --series")
-        return {"states": states, "rdf": rdf, "snapshots": snapshots, "compare": compare}[args.command](args)
+        if args.command in ("compare", "meet") and (not args.against or set(args.against) & set(args.series)):
+            ap.error(f"{args.command} needs --against: reference series other than --series")
+        if args.command == "meet" and not (args.block > 0 and 0 <= args.tolerance < 1):
+            ap.error(f"meet needs --block > 0 and 0 <= --tolerance < 1 (got {args.block}, {args.tolerance})")
+        return {"states": states, "rdf": rdf, "snapshots": snapshots, "compare": compare, "meet": meet}[args.command](args)
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")
     args.series = args.series[0]

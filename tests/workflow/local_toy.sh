@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:15 bidisperse:18 bidisperse_separated:15 gamma250:10 L100:8 convention:2 regime_limits:5 regime_limits_long:6; do
+for s_n in ratio3:16 ratio4:15 bidisperse:18 bidisperse_separated:19 gamma250:10 L100:8 convention:2 regime_limits:5 regime_limits_long:6; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"
@@ -357,6 +357,38 @@ assert abs(float(c['psi6_seed_err']) - 0.05) < 1e-9, c['psi6_seed_err']
 PYEOF" "compare two seeds against two (rc $rc): $(tail -5 "$T/compare2.out")"
 "${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
+# meet: synthetic 1 s windows. The reference (two random-start seeds) spans 0.30-0.34 over 10-30 s,
+# so the band is 0.27-0.374; seed 1 of the separated start dips below it at 15-20 s and stays in
+# from 20 s, seed 2 is in from 10 s, a third point's run ends outside; a point without reference
+# is left out by name.
+/usr/bin/python3 - "$T/mt" <<'PYEOF'
+import os, sys
+def write(series, runs):
+    os.makedirs(f"{sys.argv[1]}/{series}", exist_ok=True)
+    with open(f"{sys.argv[1]}/{series}/windows.csv", "w") as f:
+        f.write("point,t0,t1,psi6,ll_contacts\n")
+        for point, value in runs.items():
+            for t in range(0, 40):
+                f.write(f"{point},{t},{t + 1},0.05,{value(t)}\n")
+write("rnd", {"pl0.2_ps0.8": lambda t: 0.30, "pl0.2_ps0.8_s2": lambda t: 0.34,
+              "pl0.55_ps0.6": lambda t: 0.70})
+write("sep", {"pl0.2_ps0.8": lambda t: [1.0, 0.5, 0.36, 0.25][t // 5] if t < 20 else 0.31,
+              "pl0.2_ps0.8_s2": lambda t: [0.8, 0.4][t // 5] if t < 10 else 0.33,
+              "pl0.55_ps0.6": lambda t: 0.90, "pl0.55_ps0.8": lambda t: 0.3})
+PYEOF
+"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 > "$T/meet.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q '(0.55, 0.8): no run of rnd' '$T/meet.out' && grep -q 'last block 0.320 +- 0.010, met from 15.0 +- 5.0 s' '$T/meet.out' && /usr/bin/python3 - '$T/mt/meet_sep_vs_rnd_10-30.csv' <<'PYEOF'
+import csv, math, sys
+r = {row['run']: row for row in csv.DictReader(open(sys.argv[1]))}
+assert set(r) == {'sep/pl0.2_ps0.8', 'sep/pl0.2_ps0.8_s2', 'sep/pl0.55_ps0.6'}, set(r)
+a, b, c = r['sep/pl0.2_ps0.8'], r['sep/pl0.2_ps0.8_s2'], r['sep/pl0.55_ps0.6']
+assert abs(float(a['ref_min']) - 0.30) < 1e-9 and abs(float(a['ref_max']) - 0.34) < 1e-9 and abs(float(a['lo']) - 0.27) < 1e-9, a
+assert float(a['met_from']) == 20 and int(a['blocks_after']) == 4 and int(a['ref_runs']) == 2, a
+assert float(b['met_from']) == 10 and int(b['blocks_after']) == 6, b
+assert math.isnan(float(c['met_from'])) and abs(float(c['last_block']) - 0.9) < 1e-9 and float(c['t_reached']) == 40, c
+PYEOF" "meet (rc $rc): $(tail -8 "$T/meet.out")"
+"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --tolerance 1.5 > "$T/meet_bad.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'tolerance < 1 (got 5.0, 1.5)' '$T/meet_bad.out'" "meet accepted a tolerance of 1.5 (rc $rc)"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
 # against random start); a series against itself, or one with no banked windows, is refused
 "${LR[@]}" plot --series single --against seedA seedB --store "$T/st" > "$T/plot.out" 2>&1; rc=$?
