@@ -19,7 +19,7 @@ import yaml
 REQUIRED = ("phi_large", "phi_small", "d_small")
 OPTIONAL = ("L", "H", "d_large", "omega", "amplitude", "size_spread", "init", "t_end", "t_sample",
             "sample_every", "dump_every", "dt", "checkpoint_every", "seed", "convention", "e",
-            "mu", "wall_motion", "skin", "free_flight", "init_speed")
+            "mu", "wall_motion", "skin", "free_flight", "init_speed", "sample_phases")
 ALLOWED = set(REQUIRED) | set(OPTIONAL)
 
 

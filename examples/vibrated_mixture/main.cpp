@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
       std::tie(c.dt, c.dt_reason) = std::pair(choice.dt, choice.reason);
       std::cerr << "vibrated_mixture: --dt auto: " << choice.reason << '\n';
     }
+    if (!resuming)
+      if (const std::string spread = resolve_sample_phases(c); !spread.empty()) std::cerr << "vibrated_mixture: " << spread << '\n';
     n = validate(c, warnings, unsafe_dt);
     if (!resuming && dir.holds("config.json") && !overwrite)
       throw invalid_parameter("--out " + c.out + " already holds a run (config.json); use --resume " + c.out + " to continue it or --overwrite to replace it");

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <granular/core/errors.hpp>
+#include <granular/observe/phase_spread_sampling.hpp>
 
 struct run_config {
   // Box and spheres
@@ -34,6 +35,7 @@ struct run_config {
   std::string dt_reason;       ///< what --dt auto chose and why
   std::int64_t sample_every = 10000;
   std::int64_t dump_every = 0;        ///< 0: same as sample_every
+  std::string sample_phases = "given"; ///< spread: sample_every and dump_every moved to intervals that spread the drive's phases (phase_spread_interval)
   std::int64_t checkpoint_every = 1000000;
   double skin = 2e-4;
   std::uint64_t seed = 1;
@@ -59,7 +61,7 @@ inline void to_json(nlohmann::json& j, const run_config& c) {
                      {"rho", c.rho}, {"E", c.E}, {"nu", c.nu}, {"e", c.e}, {"mu", c.mu},
                      {"amplitude", c.amplitude}, {"omega", c.omega}, {"wall_motion", c.wall_motion}, {"g", c.g},
                      {"dt", c.dt}, {"dt_auto", c.dt_auto}, {"dt_tolerance", c.dt_tolerance}, {"dt_reason", c.dt_reason}, {"t_end", c.t_end}, {"t_sample", c.t_sample}, {"sample_every", c.sample_every},
-                     {"dump_every", c.dump_every}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
+                     {"dump_every", c.dump_every}, {"sample_phases", c.sample_phases}, {"checkpoint_every", c.checkpoint_every}, {"skin", c.skin},
                      {"seed", c.seed}, {"convention", c.convention}, {"threads", c.threads}, {"thread_probe_steps", c.thread_probe_steps}, {"free_flight", c.free_flight}, {"audit", c.audit}, {"spatial_order", c.spatial_order}, {"init", c.init},
                      {"init_speed", c.init_speed}, {"init_from", c.init_from}, {"out", c.out},
                      {"outputs_from_step", c.outputs_from_step}, {"free_flight_switches", c.free_flight_switches}};
@@ -73,7 +75,7 @@ inline void from_json(const nlohmann::json& j, run_config& c) {
   get("amplitude", c.amplitude); get("omega", c.omega); get("wall_motion", c.wall_motion); get("g", c.g);
   get("dt", c.dt); get("dt_auto", c.dt_auto); get("dt_tolerance", c.dt_tolerance); get("dt_reason", c.dt_reason);
   get("t_end", c.t_end); get("t_sample", c.t_sample); get("sample_every", c.sample_every);
-  get("dump_every", c.dump_every); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
+  get("dump_every", c.dump_every); get("sample_phases", c.sample_phases); get("checkpoint_every", c.checkpoint_every); get("skin", c.skin);
   get("seed", c.seed); get("convention", c.convention); get("threads", c.threads); get("thread_probe_steps", c.thread_probe_steps); get("free_flight", c.free_flight); get("audit", c.audit);
   c.spatial_order = 0; // a run recorded before renumbering existed was never renumbered
   get("spatial_order", c.spatial_order); get("init", c.init);
@@ -107,6 +109,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--t-sample", c.t_sample, "start of the sampling window [s]");
   opt("--sample-every", c.sample_every, "steps between samples in the window");
   opt("--dump-every", c.dump_every, "steps between dump frames in the window (0: sample-every)");
+  opt("--sample-phases", c.sample_phases, "given: sample and dump every --sample-every / --dump-every steps; spread: move both to the nearest interval whose drive phases fill the cycle evenly (m + 0.618 periods; without it an interval near a whole number of periods samples a few phases of the vibration only)");
   opt("--checkpoint-every", c.checkpoint_every, "steps between checkpoints");
   opt("--skin", c.skin, "neighbour-list skin [m]");
   opt("--seed", c.seed, "random seed");
@@ -126,6 +129,22 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
 /// "Spatial order"), never on the skip path, which keeps the spheres' order.
 inline void resolve_spatial_order(run_config& c) {
   if (c.spatial_order == -1) c.spatial_order = c.free_flight == "step" ? 10 : 0;
+}
+
+/// --sample-phases spread: the sample and dump intervals moved to ones that do not strobe the
+/// drive (granular/observe/phase_spread_sampling.hpp), once, when a run starts: config.json keeps
+/// the intervals used. Returns what it did, for the log ("" for given).
+inline std::string resolve_sample_phases(run_config& c) {
+  if (c.sample_phases == "given") return "";
+  if (c.sample_phases != "spread") throw granular::invalid_parameter("sample-phases '" + c.sample_phases + "' is not given|spread");
+  const std::int64_t sample = c.sample_every, dump = c.dump_every;
+  c.sample_every = granular::phase_spread_interval(sample, c.dt, c.omega);
+  if (dump > 0) c.dump_every = granular::phase_spread_interval(dump, c.dt, c.omega);
+  const double period = 2 * 3.14159265358979323846 / c.omega;
+  auto text = [&](std::int64_t from, std::int64_t to) {
+    return std::to_string(from) + " -> " + std::to_string(to) + " steps (" + std::to_string(static_cast<double>(to) * c.dt / period) + " drive periods)";
+  };
+  return "--sample-phases spread: sample-every " + text(sample, c.sample_every) + (dump > 0 ? ", dump-every " + text(dump, c.dump_every) : "");
 }
 
 /// --dt as a number, or 'auto'.

@@ -143,6 +143,30 @@ check "$PY -c \"import json; s=json.load(open('$T/cfg/summary.json')); assert s[
 check "grep -q -- '--dt auto: dt = ' '$T/auto.err' && $PY -c \"import json; p=json.load(open('$T/auto/summary.json'))['parameters']; assert p['dt_auto'] and 1e-7 < p['dt'] < 1e-6 and 'steps' in p['dt_reason']\"" "--dt auto"
 refuse bad_dt "dt .1e-7x. is neither a number nor .auto." --dt 1e-7x
 
+# 10b. --sample-phases spread moves the sample and dump intervals to m + 0.618 drive periods (or
+# 1 / (m + 0.618) below a period), records the intervals used, samples at them, and keeps them on
+# resume; a value other than given|spread is refused by name.
+"$V" --out "$T/ph" --t-end 0.012 --t-sample 0.002 --sample-every 5000 --dump-every 30000 --checkpoint-every 3000 --sample-phases spread 2>"$T/ph.err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q -- '--sample-phases spread: sample-every 5000 -> ' '$T/ph.err' && $PY - '$T/ph' <<'PYEOF'
+import csv, json, math, sys
+c = json.load(open(sys.argv[1] + '/config.json'))
+period = 2 * math.pi / c['omega']
+g = (math.sqrt(5) - 1) / 2
+p = 5000 * c['dt'] / period                            # 0.21 periods: 1 / (4 + g)
+assert p < 1 and c['sample_every'] == round(period / (math.floor(1 / p) + g) / c['dt']), c['sample_every']
+q = 30000 * c['dt'] / period                           # 1.27 periods: 1 + g
+assert c['dump_every'] == round((math.floor(q) + g) * period / c['dt']), c['dump_every']
+assert c['sample_phases'] == 'spread'
+t = [float(r['time']) for r in csv.DictReader(open(sys.argv[1] + '/series.csv'))]
+assert len(t) >= 3 and all(abs(b - a - c['sample_every'] * c['dt']) < 1e-9 for a, b in zip(t, t[1:])), t
+steps = [int(l) for l, prev in zip(open(sys.argv[1] + '/dump.lammpstrj'), [''] + list(open(sys.argv[1] + '/dump.lammpstrj'))) if prev.startswith('ITEM: TIMESTEP')]
+assert steps and all(s % c['dump_every'] == 0 for s in steps), steps
+PYEOF" "--sample-phases spread (rc $rc): $(cat "$T/ph.err")"
+"$V" --out "$T/ph2" --t-end 0.006 --t-sample 0.002 --sample-every 5000 --dump-every 30000 --checkpoint-every 3000 --sample-phases spread 2>/dev/null
+"$V" --resume "$T/ph2" --t-end 0.012 2>/dev/null
+check "cmp -s '$T/ph/series.csv' '$T/ph2/series.csv' && cmp -s '$T/ph/dump.lammpstrj' '$T/ph2/dump.lammpstrj'" "a resumed --sample-phases spread run differs"
+refuse bad_phases "sample-phases .even. is not given.spread" --sample-phases even
+
 # 11. --resume DIR --t-end T extends a finished run: bit-identical to the run made that long in one go.
 "$V" --out "$T/long" --t-end 0.012 --t-sample 0.002 --sample-every 1000 --checkpoint-every 3000 2>/dev/null
 cp -r "$T/a" "$T/ext"
