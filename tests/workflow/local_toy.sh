@@ -51,6 +51,11 @@ mkdir -p "$T/badseries"
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, tend: 3}\n' > "$T/badseries/bad.yaml"
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n all --config series_dir="$T/badseries" > "$T/bad.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'unknown key(s) tend' '$T/bad.out'" "a misspelt key in a series file is not refused: $(tail -3 "$T/bad.out")"
+# a series that spreads its sampling over the drive's phases passes the option on (docs/workflow.md)
+mkdir -p "$T/spreadseries"
+printf 'defaults:\n  sample_phases: spread\npoints:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001}\n' > "$T/spreadseries/spread.yaml"
+snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config series_dir="$T/spreadseries" build_dir="$BUILD" runs_dir="$T/dry/runs" > "$T/spread.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'runs/spread/pl0.2_ps0.8 1 .*--sample-phases spread ' '$T/spread.out'" "sample_phases not passed on (rc $rc): $(tail -3 "$T/spread.out")"
 
 # 2. The two-point toy sweep runs to its figures.
 sm "$T/a" all_toy2 > "$T/a.out" 2>&1; rc=$?
