@@ -920,13 +920,14 @@ def compare(args):
 
 def blocks(rows, width, key, t_from=None, t_to=None):
     """(t0, t1, mean of key) over the successive blocks [k B, (k + 1) B) of width B whose windows
-    are all banked (inside [t_from, t_to] where given), in time order."""
+    are all banked with a finite value (inside [t_from, t_to] where given), in time order."""
     by_block = {}
     for r in rows_inside(rows, t_from, t_to):
         t0, t1 = float(r["t0"]), float(r["t1"])
         k = math.floor(t0 / width + 1e-9)
-        if t1 <= (k + 1) * width + 1e-9 and r.get(key) not in (None, ""):
-            by_block.setdefault(k, []).append((t1 - t0, float(r[key])))
+        value = float(r[key]) if r.get(key) not in (None, "") else math.nan
+        if t1 <= (k + 1) * width + 1e-9 and math.isfinite(value):
+            by_block.setdefault(k, []).append((t1 - t0, value))
     out = []
     for k, v in sorted(by_block.items()):
         if abs(sum(w for w, _ in v) - width) < 1e-6:  # whole blocks only
@@ -935,47 +936,73 @@ def blocks(rows, width, key, t_from=None, t_to=None):
 
 
 def met_from(test_blocks, lo, hi):
-    """The start of the first block from which every block of the run lies in [lo, hi], or None."""
-    start = None
-    for t0, _, v in test_blocks:
+    """The start of the first block from which every block of the run lies in [lo, hi], without a
+    missing block between, or None."""
+    start, previous_end = None, None
+    for t0, t1, v in test_blocks:
+        if previous_end is not None and abs(t0 - previous_end) > 1e-9:
+            start = None  # a block is missing: what it held is not known
         if lo <= v <= hi:
             start = t0 if start is None else start
         else:
             start = None
+        previous_end = t1
     return start
+
+
+def runs_by_state(store, series_list):
+    """{(phi_l, phi_s): {label: windows}} of every run of the series. A run banked in several series
+    (adopt) is one run when the series share windows of it and agree on them, as in pool_states."""
+    held = {}
+    for series in dict.fromkeys(series_list):
+        for r in read_windows(os.path.join(store, series, "windows.csv")):
+            held.setdefault(r["point"], {}).setdefault(series, {})[round(float(r["t0"]), 6)] = r
+    out = {}
+    for point, by_series in sorted(held.items()):
+        m = POINT_NAME.match(point)
+        if not m:
+            print(f"{'+'.join(by_series)}/{point}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
+            continue
+        names = list(by_series)
+        windows = dict(by_series[names[0]])
+        for other in names[1:]:
+            shared = set(windows) & set(by_series[other])
+            if not shared or any(windows[t].get("psi6") != by_series[other][t].get("psi6") for t in shared):
+                raise SystemExit(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
+                                 f"({'no window in common' if not shared else 'their windows differ'}): not compared; "
+                                 f"name them apart or leave one series out")
+            windows.update(by_series[other])
+        out.setdefault((float(m.group(1)), float(m.group(2))), {})[f"{'+'.join(names)}/{point}"] = list(windows.values())
+    return out
 
 
 def meet(args):
     """When does each run of --series (e.g. the separated start) reach the state of --against (the
     random start) at the same state point? The reference is the range of --key (large-large
     contacts per large sphere by default) over the --block s blocks of every run of --against
-    inside [--from, --to], widened by --tolerance on each side; a run has met it from the first
-    block after which all its blocks lie inside (docs/reproduction.md, finding 5). Per state point
-    with two or more runs of --series: the mean meeting time and the mean of the last block, each
-    with its seed error. Writes <store>/meet_<series>_vs_<against>_<from>-<to>.csv, prints a
-    markdown table."""
+    inside [--from, --to], widened by --tolerance of its ends on each side; a run has met it from
+    the first block after which all its blocks lie inside (docs/reproduction.md, finding 5). Per
+    state point with two or more runs of --series: the mean meeting time and the mean of the last
+    block, each with its seed error. Writes <store>/meet_<series>_vs_<against>_<from>-<to>.csv,
+    prints a markdown table."""
     key, width, tol = args.key, args.block, args.tolerance
-    def runs_of(series_list):
-        out = {}
-        for series in series_list:
-            for point, rs in by_state_point(read_windows(os.path.join(args.store, series, "windows.csv"))).items():
-                m = POINT_NAME.match(point)
-                if m:
-                    for run, rows in rs.items():
-                        out.setdefault((float(m.group(1)), float(m.group(2))), {})[f"{series}/{run}"] = rows
-        return out
-    tests, refs = runs_of(args.series), runs_of(args.against)
+    tests, refs = runs_by_state(args.store, args.series), runs_by_state(args.store, args.against)
+    for runs in list(tests.values()) + list(refs.values()):
+        for run, r in runs.items():
+            for w in {round(float(x["t1"]) - float(x["t0"]), 9) for x in r}:
+                if abs(width / w - round(width / w)) > 1e-6:
+                    raise SystemExit(f"long_runs.py: --block {width:g} s is not a whole number of {run}'s {w:g} s windows")
+    need = len(whole_windows(args.t_from, args.t_to, width))
     rows, pooled = [], []
     for state, runs in sorted(tests.items()):
         ref_blocks = {run: blocks(r, width, key, args.t_from, args.t_to) for run, r in sorted(refs.get(state, {}).items())}
-        need = len(whole_windows(args.t_from, args.t_to, width))
         ref_blocks = {run: b for run, b in ref_blocks.items() if len(b) == need}
         if not ref_blocks:
             print(f"({state[0]:g}, {state[1]:g}): no run of {', '.join(args.against)} has its {need} blocks of {width:g} s "
                   f"in {args.t_from:g}-{args.t_to:g} s; left out")
             continue
         values = [v for b in ref_blocks.values() for _, _, v in b]
-        lo, hi = min(values) * (1 - tol), max(values) * (1 + tol)
+        lo, hi = min(values) - tol * abs(min(values)), max(values) + tol * abs(max(values))
         met, last = [], []
         for run, r in sorted(runs.items()):
             b = blocks(r, width, key)
@@ -1197,6 +1224,8 @@ def main(argv=None):
             ap.error(f"{args.command} needs --against: reference series other than --series")
         if args.command == "meet" and not (args.block > 0 and 0 <= args.tolerance < 1):
             ap.error(f"meet needs --block > 0 and 0 <= --tolerance < 1 (got {args.block}, {args.tolerance})")
+        if args.command == "meet" and not whole_windows(args.t_from, args.t_to, args.block):
+            ap.error(f"meet: no whole block of {args.block:g} s lies in {args.t_from:g}-{args.t_to:g} s")
         return {"states": states, "rdf": rdf, "snapshots": snapshots, "compare": compare, "meet": meet}[args.command](args)
     if len(args.series) != 1:
         ap.error(f"{args.command} takes one --series (got {len(args.series)})")

@@ -74,6 +74,7 @@ slab_counts validate(const run_config& c, std::vector<std::string>& warnings, bo
   if (!parse_convention(c.convention)) fail("convention '" + c.convention + "' is not physical|lammps-2021|as-printed");
   if (c.wall_motion != "sin" && c.wall_motion != "lammps-wiggle") fail("wall-motion '" + c.wall_motion + "' is not sin|lammps-wiggle");
   if (c.init != "random" && c.init != "separated") fail("init '" + c.init + "' is not random|separated");
+  if (c.sample_phases != "given" && c.sample_phases != "spread") fail("sample-phases '" + c.sample_phases + "' is not given|spread");
   if (c.free_flight != "step" && c.free_flight != "skip") fail("free-flight '" + c.free_flight + "' is not step|skip");
   if (c.spatial_order < 0) fail("spatial-order = " + std::to_string(c.spatial_order) + " must be >= 0 (0: never) or -1 (the default: 10 on the step path, 0 with --free-flight skip)");
   if (c.spatial_order > 0 && c.free_flight == "skip") fail("spatial-order = " + std::to_string(c.spatial_order) + " needs --free-flight step (allowed with skip: 0)");
@@ -168,9 +169,9 @@ int main(int argc, char** argv) {
       std::tie(c.dt, c.dt_reason) = std::pair(choice.dt, choice.reason);
       std::cerr << "vibrated_mixture: --dt auto: " << choice.reason << '\n';
     }
+    n = validate(c, warnings, unsafe_dt);
     if (!resuming)
       if (const std::string spread = resolve_sample_phases(c); !spread.empty()) std::cerr << "vibrated_mixture: " << spread << '\n';
-    n = validate(c, warnings, unsafe_dt);
     if (!resuming && dir.holds("config.json") && !overwrite)
       throw invalid_parameter("--out " + c.out + " already holds a run (config.json); use --resume " + c.out + " to continue it or --overwrite to replace it");
     auto p = initial_particles(c, n, resuming);

@@ -109,7 +109,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--t-sample", c.t_sample, "start of the sampling window [s]");
   opt("--sample-every", c.sample_every, "steps between samples in the window");
   opt("--dump-every", c.dump_every, "steps between dump frames in the window (0: sample-every)");
-  opt("--sample-phases", c.sample_phases, "given: sample and dump every --sample-every / --dump-every steps; spread: move both to the nearest interval whose drive phases fill the cycle evenly (m + 0.618 periods; without it an interval near a whole number of periods samples a few phases of the vibration only)");
+  opt("--sample-phases", c.sample_phases, "given: sample and dump every --sample-every / --dump-every steps; spread: move both, within a period, to intervals whose drive phases fill the cycle evenly (m + 0.618 periods for m to m + 1; 1 / (m + 0.618) below one; without it an interval near a whole number of periods samples a few phases of the vibration only)");
   opt("--checkpoint-every", c.checkpoint_every, "steps between checkpoints");
   opt("--skin", c.skin, "neighbour-list skin [m]");
   opt("--seed", c.seed, "random seed");
@@ -132,11 +132,11 @@ inline void resolve_spatial_order(run_config& c) {
 }
 
 /// --sample-phases spread: the sample and dump intervals moved to ones that do not strobe the
-/// drive (granular/observe/phase_spread_sampling.hpp), once, when a run starts: config.json keeps
-/// the intervals used. Returns what it did, for the log ("" for given).
+/// drive (granular/observe/phase_spread_sampling.hpp), once, when a run starts and after its
+/// options are validated: config.json keeps the intervals used. Returns what it did, for the log
+/// ("" for given).
 inline std::string resolve_sample_phases(run_config& c) {
-  if (c.sample_phases == "given") return "";
-  if (c.sample_phases != "spread") throw granular::invalid_parameter("sample-phases '" + c.sample_phases + "' is not given|spread");
+  if (c.sample_phases != "spread") return ""; // validate() has refused anything but given|spread
   const std::int64_t sample = c.sample_every, dump = c.dump_every;
   c.sample_every = granular::phase_spread_interval(sample, c.dt, c.omega);
   if (dump > 0) c.dump_every = granular::phase_spread_interval(dump, c.dt, c.omega);

@@ -166,6 +166,12 @@ PYEOF" "--sample-phases spread (rc $rc): $(cat "$T/ph.err")"
 "$V" --resume "$T/ph2" --t-end 0.012 2>/dev/null
 check "cmp -s '$T/ph/series.csv' '$T/ph2/series.csv' && cmp -s '$T/ph/dump.lammpstrj' '$T/ph2/dump.lammpstrj'" "a resumed --sample-phases spread run differs"
 refuse bad_phases "sample-phases .even. is not given.spread" --sample-phases even
+"$V" --out "$T/x_spread0" --t-end 0.006 --t-sample 0.002 --sample-every 0 --sample-phases spread 2>"$T/x.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'sample-every and checkpoint-every must be >= 1' '$T/x.err' && [ ! -e '$T/x_spread0/config.json' ]" \
+  "--sample-every 0 with spread: rc $rc, message: $(cat "$T/x.err")"
+"$V" --resume "$T/ph2" --t-end 0.018 --sample-phases given 2>"$T/phr.err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q -- '--sample-phases cannot change on resume' '$T/phr.err' && cmp -s '$T/ph/series.csv' '$T/ph2/series.csv'" \
+  "--sample-phases changed on resume not refused (rc $rc): $(cat "$T/phr.err")"
 
 # 11. --resume DIR --t-end T extends a finished run: bit-identical to the run made that long in one go.
 "$V" --out "$T/long" --t-end 0.012 --t-sample 0.002 --sample-every 1000 --checkpoint-every 3000 2>/dev/null

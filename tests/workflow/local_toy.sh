@@ -394,6 +394,16 @@ assert math.isnan(float(c['met_from'])) and abs(float(c['last_block']) - 0.9) < 
 PYEOF" "meet (rc $rc): $(tail -8 "$T/meet.out")"
 "${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --tolerance 1.5 > "$T/meet_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'tolerance < 1 (got 5.0, 1.5)' '$T/meet_bad.out'" "meet accepted a tolerance of 1.5 (rc $rc)"
+# the same runs banked in a second series (adopt) count once; a span without a whole block, or a
+# block that is not a whole number of windows, is refused
+cp -r "$T/mt/sep" "$T/mt/sep2"
+"${LR[@]}" meet --series sep sep2 --against rnd --store "$T/mt" --from 10 --to 30 > "$T/meet2.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q '(0.2, 0.8): 2 runs, last block 0.320 +- 0.010, met from 15.0 +- 5.0 s' '$T/meet2.out' && grep -q 'sep+sep2/pl0.2_ps0.8_s2' '$T/meet2.out'" \
+  "meet counted a run banked in two series twice (rc $rc): $(tail -4 "$T/meet2.out")"
+"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 12 > "$T/meet3.out" 2>&1; rc3=$?
+"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --block 2.5 > "$T/meet4.out" 2>&1; rc4=$?
+check "[ $rc3 -eq 2 ] && grep -q 'no whole block of 5 s lies in 10-12 s' '$T/meet3.out' && [ $rc4 -ne 0 ] && grep -q 'block 2.5 s is not a whole number of' '$T/meet4.out'" \
+  "meet: a span without a block (rc $rc3) or a block of 2.5 windows (rc $rc4) not refused: $(tail -2 "$T/meet3.out" "$T/meet4.out")"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
 # against random start); a series against itself, or one with no banked windows, is refused
 "${LR[@]}" plot --series single --against seedA seedB --store "$T/st" > "$T/plot.out" 2>&1; rc=$?

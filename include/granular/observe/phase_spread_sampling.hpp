@@ -10,7 +10,8 @@
 // golden ratio, the worst approximable number (Hurwitz 1891), the largest gap stays below 2 / N.
 // Rounded to whole steps the ratio is golden only to about dt / T, which is enough for windows of
 // hundreds of samples: ten equal phase bins then hold N / 10 +- 3 samples each, for N from 25 to
-// 400 (tests/observe/phase_spread_sampling.test.cpp), where 100 samples of the workflow's 10^5
+// 400 and intervals of a thirtieth of a period and longer (fewer samples would not go round the
+// cycle; tests/observe/phase_spread_sampling.test.cpp), where 100 samples of the workflow's 10^5
 // steps of 4e-7 s at Omega = 890 rad/s leave bins 23 above or below 10.
 #include <cmath>
 #include <cstdint>
