@@ -16,7 +16,7 @@ points:
   - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
-# A second seed (its own placement within the band and of the small spheres) at seven points
+# A second seed (its own placement within the band and of the small spheres) at eight points (not (0.2, 1.2): 0.8 core-hours more than the session held)
 # (session 20), each against the two random-start seeds of bidisperse.yaml: seed errors on both sides.
   - {name: pl0.2_ps0.8_s2,   phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.2_ps0.9_s2,   phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
@@ -25,3 +25,4 @@ points:
   - {name: pl0.55_ps0.8_s2,  phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.55_ps0.5_s2,  phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.55_ps0.7_s2,  phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
+  - {name: pl0.2_ps1_s2,     phi_large: 0.2,  phi_small: 1.0,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
