@@ -20,7 +20,7 @@ points:
 # (session 20), each against the two random-start seeds of bidisperse.yaml: seed errors on both sides.
   - {name: pl0.2_ps0.8_s2,   phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.2_ps0.9_s2,   phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
-  - {name: pl0.55_ps0.45_s2, phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
+  - {name: pl0.55_ps0.45_s2, phi_large: 0.55, phi_small: 0.45, d_small: 0.001, size_spread: 0.1, init: separated, t_end: 120, seed: 2}
   - {name: pl0.55_ps0.6_s2,  phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.55_ps0.8_s2,  phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.55_ps0.5_s2,  phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
