@@ -403,7 +403,7 @@ check "[ $rc -eq 0 ] && grep -q '(0.2, 0.8): 2 runs, last block 0.320 +- 0.010, 
 "${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 12 > "$T/meet3.out" 2>&1; rc3=$?
 "${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --block 2.5 > "$T/meet4.out" 2>&1; rc4=$?
 check "[ $rc3 -eq 2 ] && grep -q 'no whole block of 5 s lies in 10-12 s' '$T/meet3.out' && [ $rc4 -ne 0 ] && grep -q 'block 2.5 s is not a whole number of' '$T/meet4.out'" \
-  "meet: a span without a block (rc $rc3) or a block of 2.5 windows (rc $rc4) not refused: $(tail -2 "$T/meet3.out" "$T/meet4.out")"
+  "meet: a span without a block (rc $rc3) or a block of 2.5 windows (rc $rc4) not refused: $(tail -n 2 "$T/meet3.out" "$T/meet4.out")"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
 # against random start); a series against itself, or one with no banked windows, is refused
 "${LR[@]}" plot --series single --against seedA seedB --store "$T/st" > "$T/plot.out" 2>&1; rc=$?
