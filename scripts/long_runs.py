@@ -702,12 +702,14 @@ def against_phi_s(fig, axes, titles, t_from, t_to, suptitle, path, legend_size):
     fig.savefig(path, dpi=110)
 
 
-def pool_states(store, series_list, t_from, t_to):
-    """Rows of (phi_l, phi_s, seeds, series, <key>, <key>_err, <key>_n for STATE_KEYS): per state
-    point of the series, each seed's mean over its windows inside [t_from, t_to], then the mean
-    over seeds and its standard error (NaN for one seed). A seed whose windows do not cover the
-    span is left out and named; no result, or two runs under one name, stops the command."""
-    groups, widths, held = {}, set(), {}
+def merged_runs(store, series_list, verb):
+    """[(point, the series holding it, its windows)] of every run of the series with a
+    pl<phi_l>_ps<phi_s>[_s<seed>] name (others are named and skipped), and the set of window
+    widths of every banked row. A point banked in several series (long_runs.py adopt: a run
+    continued in another series) is one run when the series share windows of it and agree on
+    them: each window counts once. The same name without a shared window, or with windows that
+    differ, is two runs: refused (not `verb`)."""
+    widths, held = set(), {}
     for series in dict.fromkeys(series_list):  # a series named twice counts once
         for r in read_windows(os.path.join(store, series, "windows.csv")):
             t0, t1 = float(r["t0"]), float(r["t1"])
@@ -716,9 +718,7 @@ def pool_states(store, series_list, t_from, t_to):
                 print(f"{series}/{r['point']}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
                 continue
             held.setdefault(r["point"], {}).setdefault(series, {})[round(t0, 6)] = r
-    # A point banked in several series (long_runs.py adopt: a run continued in another series)
-    # is one run when the series share windows of it and agree on them: each window counts once.
-    # The same name without a shared window, or with windows that differ, is two runs: refused.
+    out = []
     for point, by_series in sorted(held.items()):
         names = list(by_series)
         windows = dict(by_series[names[0]])
@@ -726,14 +726,26 @@ def pool_states(store, series_list, t_from, t_to):
             shared = set(windows) & set(by_series[other])
             if not shared or any(windows[t]["psi6"] != by_series[other][t]["psi6"] for t in shared):
                 raise SystemExit(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
-                                 f"({'no window in common' if not shared else 'their windows differ'}): not pooled; "
+                                 f"({'no window in common' if not shared else 'their windows differ'}): not {verb}; "
                                  f"name them apart or leave one series out")
             windows.update(by_series[other])
+        out.append((point, names, list(windows.values())))
+    return out, widths
+
+
+def pool_states(store, series_list, t_from, t_to):
+    """Rows of (phi_l, phi_s, seeds, series, <key>, <key>_err, <key>_n for STATE_KEYS): per state
+    point of the series, each seed's mean over its windows inside [t_from, t_to], then the mean
+    over seeds and its standard error (NaN for one seed). A seed whose windows do not cover the
+    span is left out and named; no result, or two runs under one name, stops the command."""
+    groups = {}
+    runs, widths = merged_runs(store, series_list, "pooled")
+    for point, names, windows in runs:
         m = POINT_NAME.match(point)
         state = (float(m.group(1)), float(m.group(2)))  # by value: pl0.2_ps1 and pl0.2_ps1.0 are one point
         groups.setdefault(state, {})[point] = {  # every seed, to name those left out
             "series": set(names),
-            "rows": rows_inside(windows.values(), t_from, t_to)}
+            "rows": rows_inside(windows, t_from, t_to)}
     if len(widths) > 1:
         raise SystemExit(f"long_runs.py: the windows of {', '.join(series_list)} have different widths "
                          f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled")
@@ -951,28 +963,12 @@ def met_from(test_blocks, lo, hi):
 
 
 def runs_by_state(store, series_list):
-    """{(phi_l, phi_s): {label: windows}} of every run of the series. A run banked in several series
-    (adopt) is one run when the series share windows of it and agree on them, as in pool_states."""
-    held = {}
-    for series in dict.fromkeys(series_list):
-        for r in read_windows(os.path.join(store, series, "windows.csv")):
-            held.setdefault(r["point"], {}).setdefault(series, {})[round(float(r["t0"]), 6)] = r
+    """{(phi_l, phi_s): {label: windows}} of every run of the series (merged_runs: a run banked in
+    several series counts once)."""
     out = {}
-    for point, by_series in sorted(held.items()):
+    for point, names, windows in merged_runs(store, series_list, "compared")[0]:
         m = POINT_NAME.match(point)
-        if not m:
-            print(f"{'+'.join(by_series)}/{point}: not a pl<phi_l>_ps<phi_s>[_s<seed>] name; skipped")
-            continue
-        names = list(by_series)
-        windows = dict(by_series[names[0]])
-        for other in names[1:]:
-            shared = set(windows) & set(by_series[other])
-            if not shared or any(windows[t].get("psi6") != by_series[other][t].get("psi6") for t in shared):
-                raise SystemExit(f"long_runs.py: {names[0]}/{point} and {other}/{point} are two runs under one name "
-                                 f"({'no window in common' if not shared else 'their windows differ'}): not compared; "
-                                 f"name them apart or leave one series out")
-            windows.update(by_series[other])
-        out.setdefault((float(m.group(1)), float(m.group(2))), {})[f"{'+'.join(names)}/{point}"] = list(windows.values())
+        out.setdefault((float(m.group(1)), float(m.group(2))), {})[f"{'+'.join(names)}/{point}"] = windows
     return out
 
 

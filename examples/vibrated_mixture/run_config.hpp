@@ -140,7 +140,7 @@ inline std::string resolve_sample_phases(run_config& c) {
   const std::int64_t sample = c.sample_every, dump = c.dump_every;
   c.sample_every = granular::phase_spread_interval(sample, c.dt, c.omega);
   if (dump > 0) c.dump_every = granular::phase_spread_interval(dump, c.dt, c.omega);
-  const double period = 2 * 3.14159265358979323846 / c.omega;
+  const double period = granular::drive_period(c.omega);
   auto text = [&](std::int64_t from, std::int64_t to) {
     return std::to_string(from) + " -> " + std::to_string(to) + " steps (" + std::to_string(static_cast<double>(to) * c.dt / period) + " drive periods)";
   };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include <granular/observe/phase_spread_sampling.hpp>
@@ -14,7 +15,7 @@ using namespace granular;
 
 namespace {
 
-constexpr double two_pi = 2 * 3.14159265358979323846;
+constexpr double two_pi = 2 * std::numbers::pi;
 
 /// Drive phases in [0, 1) of the first n samples every `steps` steps of dt at omega.
 std::vector<double> phases(std::int64_t steps, double dt, double omega, int n) {

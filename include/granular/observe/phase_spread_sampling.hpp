@@ -15,14 +15,19 @@
 // steps of 4e-7 s at Omega = 890 rad/s leave bins 23 above or below 10.
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 
 #include <granular/core/errors.hpp>
+#include <granular/core/types.hpp>
 
 namespace granular {
 
 /// (sqrt 5 - 1) / 2 = [0; 1, 1, 1, ...].
-inline constexpr double golden_fraction = 0.6180339887498949;
+inline constexpr double golden_fraction = std::numbers::phi - 1;
+
+/// The period 2 pi / Omega of a drive of angular frequency omega [s].
+inline constexpr double drive_period(double omega) { return 2 * pi / omega; }
 
 /// The step count near `steps` whose length in drive periods is [m; 1, 1, ...] = m + golden for
 /// an interval of m >= 1 periods and more (at most 0.62 periods longer or 0.39 shorter), or
@@ -31,7 +36,7 @@ inline constexpr double golden_fraction = 0.6180339887498949;
 inline std::int64_t phase_spread_interval(std::int64_t steps, double dt, double omega) {
   if (steps < 1) throw invalid_parameter("sample interval = " + std::to_string(steps) + " steps must be >= 1");
   if (!(dt > 0) || !(omega > 0)) throw invalid_parameter("phase-spread sampling needs dt > 0 and omega > 0");
-  const double period = 2 * 3.14159265358979323846 / omega;
+  const double period = drive_period(omega);
   const double periods = static_cast<double>(steps) * dt / period;
   const double spread = periods >= 1 ? std::floor(periods) + golden_fraction : 1 / (std::floor(1 / periods) + golden_fraction);
   const auto n = static_cast<std::int64_t>(std::llround(spread * period / dt));
