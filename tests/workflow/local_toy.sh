@@ -38,7 +38,7 @@ sm() { bash "$T/sm.sh" "$@"; }
 snakemake -s "$SRC/workflow/Snakefile" -d "$T/dry" -n -p all --config profile=toy build_dir="$BUILD" runs_dir="$T/dry/runs" \
   > "$T/dry.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ]" "dry run of all series failed: $(tail -5 "$T/dry.out")"
-for s_n in ratio3:16 ratio4:15 bidisperse:18 bidisperse_separated:18 gamma250:10 L100:8 convention:2 regime_limits:5 regime_limits_long:6; do
+for s_n in ratio3:16 ratio4:16 bidisperse:18 bidisperse_separated:19 gamma250:10 L100:12 convention:2 regime_limits:5 regime_limits_long:6; do
   s=${s_n%%:*} n=${s_n##*:}
   got=$(grep -c "run_point.sh .*/runs/$s/" "$T/dry.out")
   check "[ '$got' -eq $n ]" "series $s: $got points, expected $n"

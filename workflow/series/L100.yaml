@@ -10,6 +10,9 @@
 # Seed 2 (issue 12, a seed error on every claim row): the same four points with seed 2 (each its
 # own placement of both species), named _s2; the rows without a suffix are seed 1 (the default).
 # long_runs.py pools a point's seeds by the name less its _s<seed>.
+#
+# The issue's own points (session 21): (0.2, 1.2) and (0.55, 0.6), which issue 12 item 5 names
+# beside (0.2, 0.8) and (0.55, 0.8), two seeds each, sampled as the rows above.
 description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points, 2 seeds"
 defaults:
   t_end: 10
@@ -26,3 +29,7 @@ points:
   - {name: pl0.2_ps1.4_s2,   phi_large: 0.2,  phi_small: 1.4,  d_small: 0.001, L: 0.1, seed: 2}
   - {name: pl0.55_ps0.45_s2, phi_large: 0.55, phi_small: 0.45, d_small: 0.001, L: 0.1, seed: 2}
   - {name: pl0.55_ps0.8_s2,  phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, L: 0.1, seed: 2}
+  - {phi_large: 0.2,  phi_small: 1.2,  d_small: 0.001, L: 0.1}
+  - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, L: 0.1}
+  - {name: pl0.2_ps1.2_s2,   phi_large: 0.2,  phi_small: 1.2,  d_small: 0.001, L: 0.1, seed: 2}
+  - {name: pl0.55_ps0.6_s2,  phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, L: 0.1, seed: 2}

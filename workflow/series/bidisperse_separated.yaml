@@ -26,3 +26,4 @@ points:
   - {name: pl0.55_ps0.5_s2,  phi_large: 0.55, phi_small: 0.5,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.55_ps0.7_s2,  phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
   - {name: pl0.2_ps1_s2,     phi_large: 0.2,  phi_small: 1.0,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}
+  - {name: pl0.2_ps1.2_s2,   phi_large: 0.2,  phi_small: 1.2,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60, seed: 2}

@@ -30,3 +30,4 @@ points:
   - {name: pl0.55_ps0.8_s2, phi_large: 0.55, phi_small: 0.8, d_small: 0.00075, seed: 2}
   - {name: pl0.55_ps1_s2,   phi_large: 0.55, phi_small: 1.0, d_small: 0.00075, seed: 2}
   - {name: pl0.55_ps1.2_s2, phi_large: 0.55, phi_small: 1.2, d_small: 0.00075, seed: 2}
+  - {name: pl0.2_ps2_s2,    phi_large: 0.2,  phi_small: 2.0, d_small: 0.00075, seed: 2}
