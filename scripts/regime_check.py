@@ -185,6 +185,8 @@ def check(folder):
     edges = [t0 + (t_end - t0) * k / n for k in range(n + 1)]
     series = read_series(os.path.join(folder, "series.csv"))
     wins = series_windows(series, edges)
+    seconds = [t0 + j for j in range(int(t_end - t0) + 1)]  # 1 s windows, for the plot's T_h curves
+    per_second = series_windows(series, seconds) if len(seconds) > 1 else []
     at = lambda t: min(disp, key=lambda r: abs(r["t"] - t)) if disp else {"drift": float("nan")}  # noqa: E731
     late = [r for r in disp if r["t"] >= edges[1] - 1e-9 and "rms_rel_1" in r]
     diffusion = float(np.polyfit([r["t"] for r in late], [r["rms_rel_1"] ** 2 for r in late], 1)[0] / 4) \
@@ -197,7 +199,9 @@ def check(folder):
             "T_h_phase_balanced": phase_balanced(series, t0, float(p["omega"])),
             "D_large": diffusion, "contact_peak": contact_peak(folder),
             "t0": t0,
-            "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp]}}
+            "curves": {"t": [r["t"] for r in disp], "rms_rel_large": [r.get("rms_rel_1", float("nan")) for r in disp],
+                       "T_h_t": [e + 0.5 for e in seconds[:-1]], "T_h_large": [w["T_h_large"] for w in per_second],
+                       "T_h_small": [w["T_h_small"] for w in per_second]}}
 
 
 def contact_peak(folder):
@@ -300,22 +304,20 @@ def markdown(results):
 
 
 def plot(folders, results, path):
-    """T_h per species (1 s means, read from each run's series.csv here, only for the plot) and the
-    large spheres' rms relative displacement against time."""
+    """T_h per species (the 1 s means check() took from series.csv) and the large spheres' rms
+    relative displacement against time."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for k, (folder, r) in enumerate(zip(folders, results)):
+    for k, (_, r) in enumerate(zip(folders, results)):  # the runs on disk, not --add-results
         c = f"C{k}"
         lab = f"{r['run']} ({r['phi_l']:g}, {r['phi_s']:g})"
-        edges = [r["t0"] + j for j in range(int(r["t_end"] - r["t0"]) + 1)]
-        if len(edges) > 1:
-            w = series_windows(read_series(os.path.join(folder, "series.csv")), edges)
-            mid = [e + 0.5 for e in edges[:-1]]
-            a.semilogy(mid, [x["T_h_large"] for x in w], "-", color=c, label=f"{lab}, large")
+        cv = r["curves"]
+        if cv["T_h_t"]:
+            a.semilogy(cv["T_h_t"], cv["T_h_large"], "-", color=c, label=f"{lab}, large")
             if r["N_s"]:
-                a.semilogy(mid, [x["T_h_small"] for x in w], "--", color=c, label=f"{lab}, small")
+                a.semilogy(cv["T_h_t"], cv["T_h_small"], "--", color=c, label=f"{lab}, small")
         t = np.array(r["curves"]["t"])
         d = 1e3 * np.array(r["curves"]["rms_rel_large"])
         ok = (t > t[0]) & (d > 0) if len(t) else np.array([], bool)
