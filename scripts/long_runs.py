@@ -1133,13 +1133,18 @@ def rdf(args):
 def snapshots(args):
     """The runs still on disk whose dump covers [--from, --to] and ends at --to: each one's last
     frame (discs to scale, large yellow, small purple) and its S(k) map over the span, a column
-    per state point and a row per seed. Writes <store>/snapshots_<series...>_<to>s.png and
-    sk_maps_<series...>_<from>-<to>s.png."""
+    per state point and a row per seed. Writes <store>/snapshots_<series...>[_<suffix>]_<to>s.png and
+    sk_maps_<series...>[_<suffix>]_<from>-<to>s.png (--suffix: runs drawn in a later session, whose
+    figure must not overwrite the committed one of the runs no longer on disk)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from plot_structure import draw_sk, draw_snapshot
     t_from, t_to = args.t_from, args.t_to
+    if args.suffix is not None and not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._-]*", args.suffix):
+        print(f"long_runs.py: --suffix {args.suffix!r}: letters, digits, '.', '_' and '-' only, "
+              f"starting with a letter or digit (it becomes part of a file name)", file=sys.stderr)
+        return 2
     runs = []
     for r in runs_covering(args, t_from, t_to):
         if not r[5].ends_at(t_to):
@@ -1152,7 +1157,7 @@ def snapshots(args):
         return 1
     states_ = sorted({(r[0], r[1]) for r in runs})
     seeds = sorted({seed_of(r[3]) for r in runs})
-    tag = '_'.join(args.series)
+    tag = '_'.join(args.series) + (f"_{args.suffix}" if args.suffix else "")
     figs = {}
     for kind in ("snapshots", "sk_maps"):
         figs[kind] = plt.subplots(len(seeds), len(states_), figsize=(2.6 * len(states_), 2.7 * len(seeds)), squeeze=False)
@@ -1206,6 +1211,8 @@ def main(argv=None):
                     "plot: series whose runs of the same state points are drawn beside")
     ap.add_argument("--key", default="ll_contacts", help="meet: the window column compared (default: large-large contacts)")
     ap.add_argument("--block", type=float, default=5.0, help="meet: block width [s], a whole number of windows")
+    ap.add_argument("--suffix", help="snapshots: appended to the figures' names (e.g. seed2), so that they do not "
+                    "overwrite an earlier figure of the same series and time")
     ap.add_argument("--tolerance", type=float, default=0.1, help="meet: the reference range widened by this fraction on each side")
     rp.add_run_arguments(ap)
     args = ap.parse_args(argv)

@@ -438,6 +438,12 @@ check "[ $rc -eq 0 ] && grep -q '(2 runs, 2 state points)' '$T/snap.out' && [ -s
   "snapshots (rc $rc): $(tail -3 "$T/snap.out")"
 "${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.003 --to 0.005 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'ends at 0.006 s, not at 0.005 s; left out' '$T/snap_bad.out'" "snapshots before the end of the dumps (rc $rc): $(tail -2 "$T/snap_bad.out")"
+# --suffix names figures of runs drawn later beside the committed ones, and a suffix that is no file
+# name is refused before anything is analysed
+"${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --suffix seed2 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap_sfx.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/st/snapshots_toy2_seed2_0.006s.png' ] && [ -s '$T/st/sk_maps_toy2_seed2_0.004-0.006s.png' ]" "snapshots --suffix (rc $rc): $(tail -2 "$T/snap_sfx.out")"
+"${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --suffix ../x --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap_sfx2.out" 2>&1; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"suffix '../x': letters\" '$T/snap_sfx2.out' && ! grep -q '^wrote' '$T/snap_sfx2.out'" "snapshots --suffix ../x not refused (rc $rc): $(tail -2 "$T/snap_sfx2.out")"
 "${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
