@@ -318,8 +318,8 @@ def plot(folders, results, path):
             a.semilogy(cv["T_h_t"], cv["T_h_large"], "-", color=c, label=f"{lab}, large")
             if r["N_s"]:
                 a.semilogy(cv["T_h_t"], cv["T_h_small"], "--", color=c, label=f"{lab}, small")
-        t = np.array(r["curves"]["t"])
-        d = 1e3 * np.array(r["curves"]["rms_rel_large"])
+        t = np.array(cv["t"])
+        d = 1e3 * np.array(cv["rms_rel_large"])
         ok = (t > t[0]) & (d > 0) if len(t) else np.array([], bool)
         if ok.any():
             b.loglog(t[ok] - t[0], d[ok], "-", color=c, label=lab)
