@@ -303,14 +303,14 @@ def markdown(results):
     return "\n".join(out) + "\n"
 
 
-def plot(folders, results, path):
+def plot(results, path):
     """T_h per species (the 1 s means check() took from series.csv) and the large spheres' rms
     relative displacement against time."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for k, (_, r) in enumerate(zip(folders, results)):  # the runs on disk, not --add-results
+    for k, r in enumerate(results):
         c = f"C{k}"
         lab = f"{r['run']} ({r['phi_l']:g}, {r['phi_s']:g})"
         cv = r["curves"]
@@ -403,7 +403,7 @@ def main(argv=None):
         open(args.markdown, "w").write(table)
     on_disk = results[:len(args.runs)]
     if args.plot:
-        plot(args.runs, on_disk, args.plot)
+        plot(on_disk, args.plot)
     if args.snapshots:
         snapshots(args.runs, on_disk, args.snapshots)
     if args.json:  # the plot's inputs stay out: the JSON is the table's numbers

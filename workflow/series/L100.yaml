@@ -13,7 +13,7 @@
 #
 # The issue's own points (session 21): (0.2, 1.2) and (0.55, 0.6), which issue 12 item 5 names
 # beside (0.2, 0.8) and (0.55, 0.8), two seeds each, sampled as the rows above.
-description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points, 2 seeds"
+description: "ratio 3, binary, random start, L = 100 mm, Gamma = 25: end points and (0.2, 1.2), (0.55, 0.6), 2 seeds"
 defaults:
   t_end: 10
   t_sample: 1.0

@@ -6,8 +6,6 @@ description: "ratio 3, bidisperse +-10%, random start, L = 50 mm, Gamma = 25"
 defaults:
   dt: auto
 points:
-# (0.55, 0.8), both seeds, 45 s -> 75 s (session 21): the slowest of the three binary seeds at
-# (0.55, 0.8) ordered only at 45-65 s, so 45 s could not tell the two mixtures apart there.
   - {phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
   - {phi_large: 0.2,  phi_small: 0.9,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
   - {phi_large: 0.2,  phi_small: 1.0,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 30}
@@ -18,7 +16,9 @@ points:
   - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 45}
   - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: random, t_end: 75}
 # A second seed (its own placement of both species) at the two points where the binary mixture
-# orders by 20-40 s: does the bidisperse mixture stay disordered in both seeds?
+# orders (by 20-40 s at 0.7, 20-65 s at 0.8): does the bidisperse mixture stay disordered in both seeds?
+# (0.55, 0.8), both seeds, 45 s -> 75 s (session 21): the slowest of the three binary seeds at
+# (0.55, 0.8) ordered only at 45-65 s, so 45 s could not tell the two mixtures apart there.
   - {name: pl0.55_ps0.7_s2, phi_large: 0.55, phi_small: 0.7, d_small: 0.001, size_spread: 0.1, init: random, t_end: 45, seed: 2}
   - {name: pl0.55_ps0.8_s2, phi_large: 0.55, phi_small: 0.8, d_small: 0.001, size_spread: 0.1, init: random, t_end: 75, seed: 2}
 # A second seed at the other seven points (session 20), to give the segregation trend seed errors.

@@ -16,8 +16,8 @@ points:
   - {phi_large: 0.55, phi_small: 0.6,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.7,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
   - {phi_large: 0.55, phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 60}
-# A second seed (its own placement within the band and of the small spheres) at eight points (not (0.2, 1.2): 0.8 core-hours more than the session held)
-# (session 20), each against the two random-start seeds of bidisperse.yaml: seed errors on both sides.
+# A second seed (its own placement within the band and of the small spheres) at all nine points
+# (session 20; (0.2, 1.2) in session 21), each against the two random-start seeds of bidisperse.yaml: seed errors on both sides.
 # Session 21: (0.2, 1.2) seed 2 to 60 s; (0.2, 0.8) and (0.2, 0.9) seed 2, which met their random start
 # late (50-55 s, and in the last block only), on to 75 s to see whether they stay met.
   - {name: pl0.2_ps0.8_s2,   phi_large: 0.2,  phi_small: 0.8,  d_small: 0.001, size_spread: 0.1, init: separated, t_end: 75, seed: 2}
