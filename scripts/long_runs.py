@@ -2,8 +2,8 @@
 """Runs longer than a session (docs/workflow.md, "Runs longer than a session").
 
 A machine lives for one session, a run of 100 s of shaking for several. Between sessions a run
-is kept in the repository as its bank: the state it reached (checkpoint.bin, config.json,
-workflow_args.txt and its partial summary, compressed: a few hundred kB) and the analysis of
+is kept in the repository as its bank: the state it reached (checkpoint.bin, config.json and
+workflow_args.txt, compressed: a few hundred kB, in data/banks/<series>/) and the analysis of
 every window of its dump so far (one CSV row per window). The dumps themselves are never kept.
 
     python3 scripts/long_runs.py restore --series finding2     # before the runs: bank -> runs/
@@ -62,8 +62,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import reproduction as rp  # noqa: E402
 from run_names import SEED_SUFFIX, point_of, seed_of  # noqa: E402
 
-# what a bank holds of a run; its summary is banked as summary.partial.json even for a run that
-# had finished, so that a restored run is one the workflow continues, not one it takes as done
+# what a bank holds of a run: what a continuation needs (data/README.md); no summary, so that a
+# restored run is one the workflow continues, not one it takes as done
 BANKED_FILES = ("checkpoint.bin", "config.json", "workflow_args.txt")
 COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95", "S_max", "g_contact", "g_outer",
            "R_outer", "ll_contacts", "T_h_large", "T_z_large", "T_h_small", "contacts_per_particle"]
@@ -258,26 +258,22 @@ def bank_cost(folder, point, store):
     write_rows(os.path.join(store, "costs.csv"), COST_COLUMNS, [costs[p] for p in sorted(costs)])
 
 
-def banked_cost(store, point, costs):
-    """core-hours of a banked run: its row of costs.csv, else the summary inside its banked state
+def banked_cost(banks, point, costs):
+    """core-hours of a banked run: its row of costs.csv, else its row of the banks' index.csv
     (banks made before costs.csv), else None (windows-only banks from before it)."""
     if point in costs:
         return float(costs[point]["core_hours"])
-    tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
-    if not os.path.exists(tar_path):
-        return None
-    with tarfile.open(tar_path) as t:
-        try:
-            return float(run_cost(json.load(t.extractfile("summary.partial.json")))["core_hours"])
-        except (KeyError, ValueError):
-            return None
+    index = [r for r in read_windows(os.path.join(os.path.dirname(banks), "index.csv"))
+             if r["series"] == os.path.basename(banks) and r["point"] == point]
+    return float(index[0]["core_hours"]) if index else None
 
 
-def bank_state(folder, point, store, steps, t_now):
-    """The run's newest checkpoint (with config.json, workflow_args.txt and its newest summary,
-    banked as summary.partial.json) replaces the point's banked state when it is newer. Returns
-    the banked (steps, time) that it kept instead, or None where it banked the run's."""
-    tar_path = os.path.join(store, "checkpoints", point + ".tar.xz")
+def bank_state(folder, point, banks, steps, t_now):
+    """The run's newest checkpoint (with config.json and workflow_args.txt: what a continuation
+    needs) replaces the point's banked state <banks>/<point>.tar.xz when it is newer. Returns the
+    banked (steps, time) that it kept instead, or None where it banked the run's."""
+    os.makedirs(banks, exist_ok=True)
+    tar_path = os.path.join(banks, point + ".tar.xz")
     old = banked_state(tar_path) if os.path.exists(tar_path) else None
     if old is not None and old[0] >= steps:
         return old
@@ -287,9 +283,6 @@ def bank_state(folder, point, store, steps, t_now):
             p = os.path.join(folder, name)
             if os.path.exists(p):
                 t.add(p, arcname=name)
-        summary = newest_summary(folder)
-        if summary is not None:
-            t.add(summary, arcname="summary.partial.json")
     os.replace(tmp, tar_path)
     print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
     return None
@@ -323,7 +316,7 @@ def bank_windows(folder, point, args, rows, have, state):
 
 def bank(args):
     runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series)
-    os.makedirs(store if args.windows_only else os.path.join(store, "checkpoints"), exist_ok=True)
+    os.makedirs(store, exist_ok=True)
     table = os.path.join(store, "windows.csv")
     rows = read_windows(table)
     widths = {round(float(r["t1"]) - float(r["t0"]), 9) for r in rows}
@@ -345,7 +338,7 @@ def bank(args):
             if state is None:
                 continue
             if not args.windows_only:
-                bank_state(folder, point, store, state.steps, state.time)  # the state first: it is what the next session needs
+                bank_state(folder, point, os.path.join(args.banks, args.series), state.steps, state.time)  # the state first: it is what the next session needs
             bank_windows(folder, point, args, rows, have, state)
             bank_cost(folder, point, store)
         except Exception as e:  # one broken point must not cost the others their bank
@@ -406,7 +399,7 @@ def run_options(folder):
 
 def adopt(args):
     """Banks runs of another series (--from-series, still on disk, their windows banked) as points
-    of --series: their state into <store>/<series>/checkpoints/ and their windows into its
+    of --series: their state into <banks>/<series>/ and their windows into its
     windows.csv, so that restore and the workflow continue them there (a run of 30 s going on to
     100 s). The point's options in --series, rendered as the workflow renders them, must be the
     run's own (its workflow_args.txt) apart from t_end and free_flight: what run_point.sh checks
@@ -448,8 +441,7 @@ def adopt(args):
             if old is not None and old["psi6"] != r["psi6"]:
                 raise SystemExit(f"long_runs.py: {args.series} already holds another {point} "
                                  f"(Psi6 {old['psi6']} against {r['psi6']} at {r['t0']} s)")
-        os.makedirs(os.path.join(store, "checkpoints"), exist_ok=True)
-        kept = bank_state(folder, point, store, state.steps, state.time)
+        kept = bank_state(folder, point, os.path.join(args.banks, args.series), state.steps, state.time)
         if kept is not None and kept[0] > state.steps:
             print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")
         bank_cost(folder, point, store)
@@ -463,7 +455,7 @@ def adopt(args):
 
 
 def restore(args):
-    runs, store = os.path.join(args.runs, args.series), os.path.join(args.store, args.series, "checkpoints")
+    runs, store = os.path.join(args.runs, args.series), os.path.join(args.banks, args.series)
     for name in sorted(os.listdir(store)) if os.path.isdir(store) else []:
         if not name.endswith(".tar.xz"):
             continue
@@ -528,7 +520,7 @@ def status(args):
     print(f"{'point':28s} {'banked [s]':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s} {'core-h':>7s}")
     groups, spent = {}, []
     for point, v in per.items():
-        cost = banked_cost(store, point, costs)
+        cost = banked_cost(os.path.join(args.banks, args.series), point, costs)
         spent.append(cost)
         print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])} {fmt(cost, 7)}")
         groups.setdefault(point_of(point), []).append(v)
@@ -1195,7 +1187,8 @@ def main(argv=None):
     ap.add_argument("--series", required=True, nargs="+", help="one series; states, rdf, snapshots and compare take several")
     ap.add_argument("--from", dest="t_from", type=float, help="states, rdf, snapshots, compare (and table, optionally): start of the span [s]")
     ap.add_argument("--to", dest="t_to", type=float, help="states, rdf, snapshots, compare (and table, optionally): end of the span [s]")
-    ap.add_argument("--store", default="docs/reproduction/long", help="where the banks live (in the repository)")
+    ap.add_argument("--store", default="docs/reproduction/long", help="where the windows and costs of each series live")
+    ap.add_argument("--banks", default="data/banks", help="where the banked states live: <banks>/<series>/<point>.tar.xz")
     ap.add_argument("--window", type=float, default=1.0, help="window width W [s] (bank)")
     ap.add_argument("--mark", type=float, action="append", help="plot: a dotted line at this time [s] (e.g. where the runs changed path); repeatable")
     ap.add_argument("--windows-only", action="store_true",

@@ -255,8 +255,8 @@ SM_EXTRA=$(toy_t_end 0.004) sm "$T/e" runs_toy2 > "$T/e1.out" 2>&1
 SM_EXTRA=$(toy_t_end 0.006) sm "$T/e" runs_toy2 > "$T/e2.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'resuming from .* --t-end 0.006' '$T/e/runs/toy2/$p/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/e/runs/toy2/$p/workflow_simulate.log'" \
   "a longer t_end did not extend the finished point (rc $rc): $(tail -3 "$T/e/runs/toy2/$p/workflow_simulate.log")"
-"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && [ -s '$T/store/toy2/checkpoints/$p.tar.xz' ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' <<'PYEOF'
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --banks "$T/banks" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/banks/toy2/$p.tar.xz' ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' <<'PYEOF'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
@@ -276,10 +276,10 @@ for point, r in rows.items():
     assert int(r['particles']) == s['particles']['large'] + s['particles']['small'], r
 PYEOF" "costs.csv after the bank: $(cat "$T/store/toy2/costs.csv" 2>&1)"
 cp "$T/store/toy2/costs.csv" "$T/costs_first.csv"
-"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store" --banks "$T/banks" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > /dev/null 2>&1
 check "[ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2/windows.csv') -eq 5 ]" "a second bank added windows twice"
 # table: every --every-th window and the last; with --from/--to only the windows wholly inside the span
-"${LR[@]}" table --series toy2 --store "$T/store" --every 1 --from 0.003 --to 0.005 > "$T/table.out" 2>&1; rc=$?
+"${LR[@]}" table --series toy2 --store "$T/store" --banks "$T/banks" --every 1 --from 0.003 --to 0.005 > "$T/table.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/table.out' <<'PYEOF'
 import re, sys
 lines = open(sys.argv[1]).read().splitlines()
@@ -288,16 +288,16 @@ assert spans and all(a >= 0.003 - 1e-9 and b <= 0.005 + 1e-9 for a, b in spans),
 rows = [l for l in lines[2:] if l.startswith('| pl')]
 assert rows and all(l.count('|') == len(spans) + 3 for l in rows), rows
 PYEOF" "table --from/--to (rc $rc): $(head -3 "$T/table.out")"
-"${LR[@]}" table --series toy2 --store "$T/store" --from 1 --to 2 > "$T/table_none.out" 2>&1; rc=$?
+"${LR[@]}" table --series toy2 --store "$T/store" --banks "$T/banks" --from 1 --to 2 > "$T/table_none.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'no banked windows of toy2 inside' '$T/table_none.out'" "table over a span without windows (rc $rc)"
-"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_w/toy2/windows.csv') -eq 5 ] && [ ! -e '$T/store_w/toy2/checkpoints' ]" \
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_w" --banks "$T/banks_w" --window 0.001 --windows-only --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_w.out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_w/toy2/windows.csv') -eq 5 ] && [ ! -e '$T/banks_w/toy2' ]" \
   "bank --windows-only (rc $rc): $(tail -3 "$T/bank_w.out")"
 # bank --points: only the points named (the other toy2 point, pl0.55_ps0.6, is left alone); an unknown one is refused
-"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --window 0.001 --windows-only --points pl0.2_ps0.8 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_p.out" 2>&1; rc=$?
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --banks "$T/banks_p" --window 0.001 --windows-only --points pl0.2_ps0.8 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank_p.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store_p/toy2/windows.csv') -eq 5 ] && ! grep -q '^pl0.55_ps0.6,' '$T/store_p/toy2/windows.csv'" \
   "bank --points banked other points (rc $rc): $(tail -3 "$T/bank_p.out")"
-"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --window 0.001 --windows-only --points pl0.2_ps0.9 > "$T/bank_p2.out" 2>&1; rc=$?
+"${LR[@]}" bank --series toy2 --runs "$T/e/runs" --store "$T/store_p" --banks "$T/banks_p" --window 0.001 --windows-only --points pl0.2_ps0.9 > "$T/bank_p2.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'no run pl0.2_ps0.9' '$T/bank_p2.out'" "bank --points accepted a point that has no run (rc $rc)"
 # states pools seeds across series over a span: two "seeds" of pl0.2_ps0.8 made from the banked
 # windows (the second one's Psi6 raised by 0.1) give the mean of both and a seed error of 0.05
@@ -446,7 +446,7 @@ check "[ $rc -eq 0 ] && [ -s '$T/st/snapshots_toy2_seed2_0.006s.png' ] && [ -s '
 check "[ $rc -eq 2 ] && grep -q \"suffix '../x': letters\" '$T/snap_sfx2.out' && ! grep -q '^wrote' '$T/snap_sfx2.out'" "snapshots --suffix ../x not refused (rc $rc): $(tail -2 "$T/snap_sfx2.out")"
 "${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
-"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore.out" 2>&1; rc=$?
+"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" > "$T/restore.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/f/runs/toy2/$p/checkpoint.bin' ] && [ ! -e '$T/f/runs/toy2/$p/series.csv' ]" "restore (rc $rc): $(cat "$T/restore.out")"
 SM_EXTRA=$(toy_t_end 0.008) sm "$T/f" runs_toy2 > "$T/f.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'resuming from .*--fresh-outputs' '$T/f/runs/toy2/$p/workflow_simulate.log'" \
@@ -460,14 +460,14 @@ ref, cont = frames(sys.argv[1]), frames(sys.argv[2])
 # the bank was at 0.006 s = step 15000; frames every 1000 steps
 assert cont and min(cont) == 16000 and cont == {k: v for k, v in ref.items() if k > 15000}, (sorted(ref), sorted(cont))
 PYEOF" "the continued point's frames differ from one uninterrupted run"
-"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank2.out" 2>&1; rc=$?
+"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" --window 0.001 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank2.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' <<'PYEOF'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 t0 = sorted(float(r['t0']) for r in rows if r['point'] == 'pl0.2_ps0.8')
 assert t0 == [0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007], t0
 PYEOF" "bank of the continued point (its outputs from 0.006 s on) (rc $rc): $(tail -3 "$T/bank2.out")"
-"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --window 0.002 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank3.out" 2>&1; rc=$?
+"${LR[@]}" bank --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" --window 0.002 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/bank3.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'would mix widths' '$T/bank3.out'" "a bank with another window width was not refused (rc $rc)"
 # the continued points' costs count their first parts too: the bank carried wall_seconds across the restore
 check "/usr/bin/python3 - '$T/costs_first.csv' '$T/store/toy2/costs.csv' <<'PYEOF'
@@ -477,9 +477,9 @@ for point in ('pl0.2_ps0.8', 'pl0.55_ps0.6'):
     a, b = first[point], now[point]
     assert int(b['steps']) == 20000 and float(b['wall_seconds']) > float(a['wall_seconds']), (a, b)
 PYEOF" "costs.csv after the continuation: $(cat "$T/store/toy2/costs.csv" 2>&1)"
-"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" > "$T/restore2.out" 2>&1
+"${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" > "$T/restore2.out" 2>&1
 check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the bank (step 20000); kept' '$T/restore2.out'" "restore over a run as new as the bank: $(cat "$T/restore2.out")"
-"${LR[@]}" status --series toy2 --store "$T/store" > "$T/status.out" 2>&1; rc=$?
+"${LR[@]}" status --series toy2 --store "$T/store" --banks "$T/banks" > "$T/status.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out' && grep -q 'core-hours of the 2 runs with a recorded cost' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
 # 6b. adopt: a run of one series continued as a point of another (a 30 s seed going on to 100 s
@@ -488,18 +488,18 @@ check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out
 #     states and rdf count a run that two series hold once, and refuse two runs under one name.
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, t_end: 0.5, free_flight: step}\n' > "$T/series/toy2b.yaml"
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, seed: 7}\n' > "$T/series/toy2c.yaml"
-LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --series-dir "$T/series" --profile toy --from-series toy2 --points pl0.2_ps0.8)
+LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" --series-dir "$T/series" --profile toy --from-series toy2 --points pl0.2_ps0.8)
 "${LRA[@]}" --series toy2c > "$T/adopt_bad.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'differ in --seed (1 against 7)' '$T/adopt_bad.out' && [ ! -e '$T/store/toy2c' ]" \
   "adopt of a point with another seed was not refused (rc $rc): $(cat "$T/adopt_bad.out")"
 "${LRA[@]}" --series toy2b > "$T/adopt.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && [ -s '$T/store/toy2b/checkpoints/pl0.2_ps0.8.tar.xz' ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2b/windows.csv') -eq 7 ] && ! grep -q '^pl0.55' '$T/store/toy2b/windows.csv'" \
+check "[ $rc -eq 0 ] && [ -s '$T/banks/toy2b/pl0.2_ps0.8.tar.xz' ] && [ \$(grep -c '^pl0.2_ps0.8,' '$T/store/toy2b/windows.csv') -eq 7 ] && ! grep -q '^pl0.55' '$T/store/toy2b/windows.csv'" \
   "adopt into toy2b (rc $rc): $(cat "$T/adopt.out")"
-"${LR[@]}" restore --series toy2b --runs "$T/h/runs" --store "$T/store" > /dev/null 2>&1
+"${LR[@]}" restore --series toy2b --runs "$T/h/runs" --store "$T/store" --banks "$T/banks" > /dev/null 2>&1
 SM_EXTRA=$(toy_t_end 0.009) sm "$T/h" runs_toy2b > "$T/h.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'resuming from .*--fresh-outputs' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log'" \
   "the adopted point did not resume in its new series (rc $rc): $(tail -5 "$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log" 2>/dev/null || tail -5 "$T/h.out")"
-"${LR[@]}" states --series toy2 toy2b --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ab.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2 toy2b --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ab.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/states_toy2_toy2b_0.001-0.007.csv' '$T/store/toy2/windows.csv' <<'PYEOF'
 import csv, statistics, sys
 rows = {(r['phi_l'], r['phi_s']): r for r in csv.DictReader(open(sys.argv[1]))}
@@ -509,7 +509,7 @@ assert int(r['seeds']) == 1 and r['series'] == 'toy2 toy2b' and abs(float(r['psi
 PYEOF" "states counted the adopted run twice (rc $rc): $(tail -3 "$T/states_ab.out")"
 mkdir -p "$T/store/toy2d"
 awk -F, -v OFS=, 'NR > 1 && $1 == "pl0.2_ps0.8" { $5 = $5 + 0.1 } { print }' "$T/store/toy2b/windows.csv" > "$T/store/toy2d/windows.csv"
-"${LR[@]}" states --series toy2 toy2d --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2 toy2d --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'two runs under one name (their windows differ)' '$T/states_ad.out'" "states pooled two runs under one name (rc $rc): $(tail -2 "$T/states_ad.out")"
 # the same name in two series without a window in common: two runs, refused too; a series named
 # twice counts once (the point keeps its 6 windows of the span, not 12)
@@ -517,9 +517,9 @@ mkdir -p "$T/store/toy2e"
 awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 >= 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/windows.csv"
 awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 < 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/early.csv"
 mkdir -p "$T/store/toy2f" && mv "$T/store/toy2e/early.csv" "$T/store/toy2f/windows.csv"
-"${LR[@]}" states --series toy2f toy2e --store "$T/store" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ef.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2f toy2e --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ef.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'two runs under one name (no window in common)' '$T/states_ef.out'" "states joined two runs under one name without a common window (rc $rc): $(tail -2 "$T/states_ef.out")"
-"${LR[@]}" states --series toy2f toy2f --store "$T/store" --window 0.001 --from 0.001 --to 0.006 > "$T/states_ff.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2f toy2f --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.006 > "$T/states_ff.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q '3 of 5 windows' '$T/states_ff.out'" "a series named twice counted its windows twice (rc $rc): $(tail -2 "$T/states_ff.out")"
 cp -r "$T/e/runs/toy2" "$T/e/runs/toy2x"
 "${LR[@]}" rdf --series toy2 toy2x --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_x.out" 2>&1; rc=$?
