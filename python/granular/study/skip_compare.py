@@ -16,12 +16,12 @@ import functools
 import json
 import math
 import os
-import re
 import statistics
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import reproduction as rp  # noqa: E402
+from . import reproduction as rp  # noqa: E402
+from .runs import run_point  # noqa: E402
+from .stats import mean_err  # noqa: E402
 
 KEYS = [("g_contact", "contact peak of g(R)"), ("psi6", "global Psi6"), ("psi6_local", "local Psi6"),
         ("S_max", "S(k) peak"), ("ll_contacts", "large-large contacts per large sphere"),
@@ -57,31 +57,32 @@ def run_value(folder, analyse, key):
 
 
 def paired_series(runs, series):
-    """{point: {"step": [folders], "skip": [folders]}} of a series named <point>_<path>_s<seed>."""
+    """{point: {"step": [folders], "skip": [folders]}} of the finished runs of a series, by the
+    state point and free-flight path of each run's config.json (a point labelled pl<phi_l>_ps<phi_s>)."""
     out = {}
     base = os.path.join(runs, series)
     for n in sorted(os.listdir(base)) if os.path.isdir(base) else []:
-        m = re.fullmatch(r"(.+)_(step|skip)_s(\d+)", n)
-        if m and os.path.exists(os.path.join(base, n, "summary.json")):
-            out.setdefault(m.group(1), {"step": [], "skip": []})[m.group(2)].append(os.path.join(base, n))
+        folder = os.path.join(base, n)
+        where = run_point(folder)
+        if where is None or not os.path.exists(os.path.join(folder, "summary.json")):
+            continue
+        mode = rp.load_json(os.path.join(folder, "config.json"))["free_flight"]
+        if mode in ("step", "skip"):
+            out.setdefault(f"pl{where[0]:g}_ps{where[1]:g}", {"step": [], "skip": []})[mode].append(folder)
     return out
 
 
-def mean_err(values):
-    m = statistics.fmean(values)
-    return m, (statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan"))
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap):
     rp.add_run_arguments(ap)
-    ap.add_argument("--series", default="skip_check", help="a series of <point>_<step|skip>_s<seed> runs")
+    ap.add_argument("--series", default="skip_check", help="a series of step and skip runs (their config.json says which)")
     ap.add_argument("--json", help="write the comparison here")
-    args = ap.parse_args(argv)
+
+
+def run(args):
     result = []
     groups = paired_series(args.runs, args.series)
     if not any(g["step"] and g["skip"] for g in groups.values()):
-        print(f"skip_compare: no finished step and skip runs named <point>_<step|skip>_s<seed> in "
+        print(f"skip_compare: no finished step and skip runs of one state point in "
               f"{os.path.join(args.runs, args.series)}", file=sys.stderr)
         return 2
     for point, g in groups.items():
@@ -99,7 +100,7 @@ def main(argv=None):
         for key, label in KEYS:
             step_values = [run_value(f, args.analyse, key) for f in step]
             skip_values = [run_value(f, args.analyse, key) for f in skip]
-            (a, ea), (b, eb) = mean_err(step_values), mean_err(skip_values)
+            (a, ea, _), (b, eb, _) = mean_err(step_values), mean_err(skip_values)
             z = (b - a) / math.hypot(ea, eb) if (ea > 0 or eb > 0) else float("nan")
             rows[key] = dict(step=a, step_err=ea, skip=b, skip_err=eb, z=z, step_values=step_values,
                              skip_values=skip_values)
@@ -109,6 +110,3 @@ def main(argv=None):
         json.dump(result, open(args.json, "w"), indent=1)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -19,8 +19,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import reproduction as rp  # noqa: E402
+from . import reproduction as rp  # noqa: E402
 
 KEYS = ["g_contact", "g_outer", "ll_contacts", "psi6", "psi6_err", "psi6_local", "S_max", "T_h_large", "T_z_large"]
 
@@ -30,12 +29,13 @@ def reference_rows(path):
         return {r["point"]: r for r in csv.DictReader(f) if r["series"] == "ratio3"}
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap):
     rp.add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--series", default="convention_ratio3")
-    args = ap.parse_args(argv)
+
+
+def run(args):
     ref = reference_rows(os.path.join(args.out, "results.csv"))
     rows = []
     for folder in rp.points_of(args.runs, args.series):

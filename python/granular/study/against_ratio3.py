@@ -23,9 +23,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import convention_compare as cc  # noqa: E402
-import reproduction as rp  # noqa: E402
+from . import convention as cc  # noqa: E402
+from . import reproduction as rp  # noqa: E402
 
 KEYS = ["g_contact", "g_outer", "R_outer", "ll_contacts", "psi6", "psi6_err", "psi6_null_p95", "psi6_local", "S_max",
         "T_h_large", "T_z_large"]
@@ -35,14 +34,15 @@ def key_of(phi_l, phi_s):
     return (round(float(phi_l), 6), round(float(phi_s), 6))
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap):
     rp.add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--reference", default="docs/reproduction/results.csv", help="the ratio3 rows to compare with")
     ap.add_argument("--series", nargs="+", default=["bidisperse", "bidisperse_separated"])
     ap.add_argument("--name", default="bidisperse", help="base name of the csv and png written to --out")
-    args = ap.parse_args(argv)
+
+
+def run(args):
     ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference).values()}
     rows = {}
     for series in args.series:

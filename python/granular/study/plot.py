@@ -382,42 +382,39 @@ def cmd_psi6(args):
     return 0
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
-                                epilog="Folder layout: see the top of this script.")
+def add_arguments(p):
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("runs", help="all figures from a folder of run folders")
     r.add_argument("runs", help="folder holding one sub-folder per run")
     r.add_argument("--out", default="figures", help="output folder (default: figures)")
     r.add_argument("--linear", action="store_true", help="linear colour scale for S(k) (default: log)")
     r.add_argument("--k-lim", type=float, default=None, help="S(k) maps: show |k_x|, |k_y| d_l <= K")
-    r.set_defaults(func=cmd_runs)
+    r.set_defaults(cmd=cmd_runs)
     s = sub.add_parser("snapshot", help="discs to scale from a LAMMPS dump frame")
     s.add_argument("dump")
     s.add_argument("--out", required=True)
     s.add_argument("--frame", type=int, default=-1, help="frame index, negative from the end (default: last)")
     s.add_argument("--title", default=None)
-    s.set_defaults(func=cmd_snapshot)
+    s.set_defaults(cmd=cmd_snapshot)
     g = sub.add_parser("rdf", help="g(R) of several analysis folders in one panel")
     g.add_argument("folders", nargs="+", help="folders holding rdf.csv")
     g.add_argument("--labels", nargs="+")
     g.add_argument("--title", default=None)
     g.add_argument("--out", required=True)
-    g.set_defaults(func=cmd_rdf)
+    g.set_defaults(cmd=cmd_rdf)
     k = sub.add_parser("sk", help="S(k) map of one analysis folder")
     k.add_argument("folder", help="folder holding sk.csv")
     k.add_argument("--out", required=True)
     k.add_argument("--title", default=None)
     k.add_argument("--linear", action="store_true")
     k.add_argument("--k-lim", type=float, default=None)
-    k.set_defaults(func=cmd_sk)
+    k.set_defaults(cmd=cmd_sk)
     q = sub.add_parser("psi6", help="Psi6 against phi_s for each phi_l")
     q.add_argument("runs")
     q.add_argument("--out", required=True)
-    q.set_defaults(func=cmd_psi6)
-    args = p.parse_args(argv)
-    return args.func(args)
+    q.set_defaults(cmd=cmd_psi6)
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+
+def run(args):
+    return args.cmd(args)

@@ -42,24 +42,32 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "benchmarks", "lammps_scene"))
-import common  # noqa: E402
-from run_names import point_of, seed_of  # noqa: E402 (scripts/, this script's folder)
+from .stats import mean_err
 
 
 def dump_frames(path):
     """Yields (timestep, box lengths (lx, ly), type array, xy array) per frame of a text dump
-    (the reader of benchmarks/lammps_scene/common.py); a truncated last frame ends the frames."""
-    frames = common.read_dump(path)
-    while True:
-        try:
-            step, cols, box = next(frames)
-        except StopIteration:
-            return
-        except ValueError:  # a truncated last frame
-            return
-        yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), cols["type"].astype(int), \
-            np.column_stack([cols["x"], cols["y"]])
+    (ITEM: ATOMS with id, type, x, y, rows sorted by id); a truncated last frame ends the frames."""
+    with open(path) as f:
+        while True:
+            line = f.readline()
+            if not line:
+                return
+            if not line.startswith("ITEM: TIMESTEP"):
+                continue
+            step = int(f.readline())
+            f.readline()  # ITEM: NUMBER OF ATOMS
+            n = int(f.readline())
+            f.readline()  # ITEM: BOX BOUNDS
+            box = [[float(v) for v in f.readline().split()[:2]] for _ in range(3)]
+            names = f.readline().split()[2:]
+            values = " ".join(f.readline() for _ in range(n)).split()
+            if len(values) != n * len(names):  # a truncated last frame
+                return
+            a = np.array(values, dtype=float).reshape(n, len(names))
+            a = a[np.argsort(a[:, names.index("id")], kind="stable")]
+            yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), a[:, names.index("type")].astype(int), \
+                a[:, [names.index("x"), names.index("y")]]
 
 
 def nearest_image(d, lx, ly):
@@ -192,6 +200,7 @@ def check(folder):
     diffusion = float(np.polyfit([r["t"] for r in late], [r["rms_rel_1"] ** 2 for r in late], 1)[0] / 4) \
         if len(late) >= 3 else float("nan")
     return {"run": os.path.basename(os.path.normpath(folder)), "phi_l": p["phi_large"], "phi_s": p["phi_small"],
+            "seed": int(p["seed"]),
             "init_speed": p.get("init_speed", 0.0), "N_l": s["particles"]["large"], "N_s": s["particles"]["small"],
             "t_end": t_end, "windows": wins, "displacement": [at(e) for e in edges],
             "start_displacement_large": start_displacement(folder, first_frame),
@@ -210,31 +219,32 @@ def contact_peak(folder):
     where the run has not been analysed."""
     if not os.path.exists(os.path.join(folder, "analysis", "rdf.csv")):
         return None
-    import reproduction  # noqa: E402 (scripts/; loads matplotlib, so only where there is a g(R) to read)
+    from . import reproduction  # loads matplotlib, so only where there is a g(R) to read
     return reproduction.rdf_peaks(os.path.join(folder, "analysis"))["g_contact"]
 
 
 def seed_mean(values):
-    """Mean, standard error of the mean over seeds (None for one seed) and the count."""
-    v = np.array([x for x in values if x is not None and x == x], float)
-    if len(v) == 0:
-        return float("nan"), None, 0
-    return float(v.mean()), (float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else None), len(v)
+    """Mean, standard error of the mean over seeds (None for one seed) and the count, of the
+    values given (None and NaN left out; stats.mean_err)."""
+    m, e, n = mean_err(float("nan") if x is None else x for x in values)
+    return m, (e if n > 1 else None), n
 
 
 def pooled(results):
     """Per state point, in the order of first appearance: the seeds' runs pooled (module doc).
-    Raises ValueError where two runs of a point have the same seed (e.g. <point> and <point>_s1,
-    or the same point of two series) or the runs of a point end at different times."""
+    A state point is its (phi_l, phi_s) values, a seed its run's seed (config.json, the "seed" of
+    a --json result). Raises ValueError where two runs of a point have the same seed (the same run
+    twice, or the same point of two series) or the runs of a point end at different times."""
     groups = {}
     for r in results:
-        groups.setdefault(point_of(r["run"]), []).append(r)
+        groups.setdefault((float(r["phi_l"]), float(r["phi_s"])), []).append(r)
     out = []
-    for point, rs in groups.items():
-        seeds = [seed_of(r["run"]) for r in rs]
+    for (phi_l, phi_s), rs in groups.items():
+        point = f"pl{phi_l:g}_ps{phi_s:g}"
+        seeds = [r["seed"] for r in rs]
         if len(set(seeds)) != len(seeds):
-            raise ValueError(f"state point {point}: two runs of the same seed ({', '.join(r['run'] for r in rs)}; "
-                             f"a name without _s<seed> is seed 1): check them in separate calls")
+            raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): two runs of the same seed "
+                             f"({', '.join(r['run'] for r in rs)}): check them in separate calls")
         if len({r["t_end"] for r in rs}) > 1:
             ends = ", ".join(f"{r['run']} {r['t_end']:g} s" for r in rs)
             raise ValueError(f"state point {point}: its runs end at different times ({ends}): "
@@ -353,9 +363,8 @@ def snapshots(folders, results, path):
     fig.savefig(path, dpi=90)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("runs", nargs="+", help="run directories (summary.json, series.csv, dump.lammpstrj)")
+def add_arguments(ap):
+    ap.add_argument("runs", nargs="*", help="run directories (summary.json, series.csv, dump.lammpstrj)")
     ap.add_argument("--json", help="write the full results here")
     ap.add_argument("--markdown", help="write the table here")
     ap.add_argument("--pooled-json", help="write the seeds pooled per state point here")
@@ -364,28 +373,32 @@ def main(argv=None):
                          "they join the tables, not the plot or the snapshots")
     ap.add_argument("--plot", help="draw T_h and the relative displacement against time here (PNG)")
     ap.add_argument("--snapshots", help="put each run's start and end snapshots side by side here (PNG)")
-    args = ap.parse_args(argv)
+
+
+def run(args):
+    if not args.runs and not args.add_results:
+        args.error("needs run directories or --add-results")
     results = []
     for folder in args.runs:
         if not os.path.exists(os.path.join(folder, "summary.json")):
-            print(f"regime_check: {folder}: no summary.json (not a finished run)", file=sys.stderr)
+            print(f"granular.study regime: {folder}: no summary.json (not a finished run)", file=sys.stderr)
             return 2
         results.append(check(folder))
-    need = {"run", "phi_l", "phi_s", "N_s", "t_end", "windows", "displacement", "verdict"}
+    need = {"run", "phi_l", "phi_s", "seed", "N_s", "t_end", "windows", "displacement", "verdict"}
     for path in args.add_results:
         try:
             earlier = json.load(open(path))
         except (OSError, ValueError) as e:
-            print(f"regime_check: --add-results {path}: {e}", file=sys.stderr)
+            print(f"granular.study regime: --add-results {path}: {e}", file=sys.stderr)
             return 2
         if not isinstance(earlier, list) or not all(isinstance(r, dict) and need <= set(r) for r in earlier):
-            print(f"regime_check: --add-results {path}: not the output of --json (a list of runs, each with "
+            print(f"granular.study regime: --add-results {path}: not the output of --json (a list of runs, each with "
                   f"{', '.join(sorted(need))})", file=sys.stderr)
             return 2
         known = {r["run"] for r in results}
         for r in earlier:
             if r["run"] in known:
-                print(f"regime_check: --add-results {path}: {r['run']} is already here (a run directory or an "
+                print(f"granular.study regime: --add-results {path}: {r['run']} is already here (a run directory or an "
                       f"earlier file); the earlier one is kept", file=sys.stderr)
                 continue
             results.append(dict(r, D_large=r.get("D_large", float("nan")), contact_peak=r.get("contact_peak")))
@@ -393,7 +406,7 @@ def main(argv=None):
     try:
         groups = pooled(results)
     except ValueError as e:
-        print(f"regime_check: {e}", file=sys.stderr)
+        print(f"granular.study regime: {e}", file=sys.stderr)
         return 2
     table = markdown(results)
     if any(g["seeds"] > 1 for g in groups):
@@ -413,6 +426,3 @@ def main(argv=None):
         json.dump(groups, open(args.pooled_json, "w"), indent=1)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -45,19 +45,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_structure import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
+from .plot import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
+from .runs import load_json  # noqa: E402
 
 
 def add_run_arguments(ap):
     """The options every script over the sweep takes: where the runs are, the analysis program."""
     ap.add_argument("--runs", default="runs/sweep")
     ap.add_argument("--analyse", default="build/examples/structure_analysis/structure_analysis")
-
-
-def load_json(path):
-    with open(path) as f:
-        return json.load(f)
 
 
 def rdf_peaks(folder):
@@ -276,8 +271,7 @@ def save(fig, path):
     print(f"reproduction: wrote {path}")
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap):
     add_run_arguments(ap)
     ap.add_argument("--out", default="docs/reproduction")
     ap.add_argument("--series", default="ratio3", help="main series (default: ratio3)")
@@ -287,7 +281,9 @@ def main(argv=None):
     ap.add_argument("--window", type=float, default=1.0, help="convergence window length [s]")
     ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.7", "pl0.55_ps0.8"],
                     help="points of the main series drawn in convergence.png")
-    args = ap.parse_args(argv)
+
+
+def run(args):
     if not is_program(args.analyse):
         print(f"reproduction: {args.analyse} is not an executable structure_analysis", file=sys.stderr)
         return 2
@@ -535,6 +531,3 @@ def write_tables(path, records, wrows, crow, args):
         f.write("\n".join(out) + "\n")
     print(f"reproduction: wrote {path}")
 
-
-if __name__ == "__main__":
-    sys.exit(main())

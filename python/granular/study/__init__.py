@@ -1,0 +1,10 @@
+"""The study tools of the vibrated-mixture reproduction, as one command:
+
+    python3 -m granular.study <group> [<command>] [options]     # --help on any level
+
+Groups: long (runs longer than a sitting: bank, restore, status, plot, states, compare, meet, ...),
+plot (figures of run folders), reproduction (the tables and figures of docs/reproduction.md),
+regime, skip-compare, paired, paired-summary, ratio3, convention. They need numpy, pandas and
+matplotlib (Debian's, for /usr/bin/python3: scripts/install_deps.sh); none of them needs the
+compiled module granular._core.
+"""
