@@ -7,6 +7,7 @@ pkgs=(build-essential cmake pkg-config
       libeigen3-dev libboost-dev libfftw3-dev libcairo2-dev
       catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
       python3 python3-numpy python3-matplotlib
+      python3-pandas python3-pytest python3-yaml
       snakemake slurm-wlm munge)
 [[ "${1:-}" == "--with-lammps" ]] && pkgs+=(lammps)
 missing=()

@@ -106,3 +106,7 @@ foreach(script IN LISTS workflow_tests)
   add_test(NAME workflow_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(workflow_${name} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS workflow)
 endforeach()
+
+# The study tools (python/granular/study/): pytest on synthetic run folders and every refusal.
+add_test(NAME python_study COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/study)
+set_tests_properties(python_study PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python" TIMEOUT 300 LABELS python)

@@ -35,7 +35,7 @@ defaults:
 
 # The analysis of a point (g(R), S(k), Psi6) averages the frames of the last analysis_window
 # seconds of the run (t_end - analysis_window to t_end; the earlier frames are kept for the
-# convergence windows of scripts/reproduction.py).
+# convergence windows of granular.study reproduction).
 analysis_window: 2.0
 # Extra options given to structure_analysis (besides --type 1 --dt <dt> --from <step>).
 analysis_args: ""

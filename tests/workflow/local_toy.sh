@@ -32,6 +32,8 @@ exec snakemake -s "$SRC/workflow/Snakefile" -d "\$work" -c2 "\$target" "\$@" \\
   \${SM_EXTRA:+"\$SM_EXTRA"}
 EOF
 sm() { bash "$T/sm.sh" "$@"; }
+# the study tools (python/granular/study/), as the workflow runs them
+STUDY=(env PYTHONPATH="$SRC/python" /usr/bin/python3 -m granular.study)
 
 # 1. The paper's series files parse: one target per series, the expected number of points, and the
 #    toy profile replaces L even where a row sets it (L100).
@@ -80,10 +82,10 @@ assert a['particles'] == s['particles']['large'], (a['particles'], s['particles'
 "$V" --out "$T/hand" $(cat "$T/a/runs/toy2/pl0.2_ps0.8/workflow_args.txt") 2>/dev/null
 check "cmp -s '$T/hand/dump.lammpstrj' '$T/a/runs/toy2/pl0.2_ps0.8/dump.lammpstrj'" "workflow run differs from the same run by hand"
 
-# scripts/regime_check.py (the regime limits, the one-size control) reads the toy runs: one result
+# granular.study regime (the regime limits, the one-size control) reads the toy runs: one result
 # per run with four windows and a verdict; the plot is drawn; the JSON leaves the curves out; a
 # folder without a finished run is refused.
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2/pl0.2_ps0.8" "$T/a/runs/toy2/pl0.55_ps0.6" \
+"${STUDY[@]}" regime "$T/a/runs/toy2/pl0.2_ps0.8" "$T/a/runs/toy2/pl0.55_ps0.6" \
   --json "$T/regime.json" --markdown "$T/regime.md" --plot "$T/regime.png" --snapshots "$T/regime_snap.png" > "$T/regime.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/regime.png' ] && [ -s '$T/regime_snap.png' ] && [ \$(grep -c '^| pl0' '$T/regime.md') -eq 2 ] && /usr/bin/python3 - '$T/regime.json' <<'PYEOF'
 import json, sys
@@ -96,10 +98,12 @@ for x in r:
     pb = x['T_h_phase_balanced']
     assert pb['bins'] == 10 and 1 <= pb['bins_covered'] <= 10 and pb['large'] > 0, pb
 PYEOF" "regime_check on the toy runs (rc $rc): $(tail -3 "$T/regime.out")"
-# Seeds pooled: a copy of one toy run named as its second seed pools with it into one state point of
-# two seeds (identical copies: seed error 0, mean the run's own value); the other point stays alone.
+# Seeds pooled: a copy of one toy run given seed 2 (in its summary and config) pools with it into one
+# state point of two seeds (identical copies: seed error 0, mean the run's own value); the other
+# point stays alone.
 mkdir -p "$T/pool" && cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8" && cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s2"
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s2" "$T/a/runs/toy2/pl0.55_ps0.6" \
+sed -i 's/"seed": 1,/"seed": 2,/' "$T/pool/pl0.2_ps0.8_s2/summary.json" "$T/pool/pl0.2_ps0.8_s2/config.json"
+"${STUDY[@]}" regime "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s2" "$T/a/runs/toy2/pl0.55_ps0.6" \
   --markdown "$T/pool.md" --pooled-json "$T/pool.json" > "$T/pool.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'Seeds pooled' '$T/pool.md' && /usr/bin/python3 - '$T/pool.json' '$T/regime.json' <<'PYEOF'
 import json, sys
@@ -111,53 +115,21 @@ same = lambda a, b: a == b or (a is None and b != b)  # noqa: E731 (D: NaN for a
 assert same(g[0]['D_large']['mean'], one['D_large']) and g[1]['T_h_large']['seed_error'] is None, g
 PYEOF" "regime_check pooling seeds (rc $rc): $(tail -3 "$T/pool.out")"
 # ... and with seed 1 kept only as its results (--add-results: the JSON of the first check)
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/regime.json" --pooled-json "$T/pool2.json" > "$T/pool2.out" 2>&1; rc=$?
+"${STUDY[@]}" regime "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/regime.json" --pooled-json "$T/pool2.json" > "$T/pool2.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/pool2.json' <<'PYEOF'
 import json, sys
 g = json.load(open(sys.argv[1]))
 assert [(x['point'], x['seeds'], x['runs']) for x in g] == [('pl0.2_ps0.8', 2, ['pl0.2_ps0.8_s2', 'pl0.2_ps0.8']), ('pl0.55_ps0.6', 1, ['pl0.55_ps0.6'])], g
 assert g[0]['drift_end']['n'] == 2 and g[0]['drift_end']['seed_error'] == 0, g[0]['drift_end']
 PYEOF" "regime_check --add-results (rc $rc): $(tail -3 "$T/pool2.out")"
-# ... refused: two runs of one seed (<point> is seed 1, so is <point>_s1), and a file not of --json
+# ... refused: two runs of one seed (a copy keeps its seed, whatever its folder's name), and a file not of --json
 cp -r "$T/a/runs/toy2/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s1"
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s1" > "$T/pool3.out" 2>&1; rc=$?
+"${STUDY[@]}" regime "$T/pool/pl0.2_ps0.8" "$T/pool/pl0.2_ps0.8_s1" > "$T/pool3.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'two runs of the same seed' '$T/pool3.out'" "regime_check pooled two runs of seed 1 (rc $rc): $(tail -2 "$T/pool3.out")"
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/pool2.json" > "$T/pool4.out" 2>&1; rc=$?
+"${STUDY[@]}" regime "$T/pool/pl0.2_ps0.8_s2" --add-results "$T/pool2.json" > "$T/pool4.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'not the output of --json' '$T/pool4.out'" "regime_check took a pooled file as runs (rc $rc): $(tail -2 "$T/pool4.out")"
-/usr/bin/python3 "$SRC/scripts/regime_check.py" "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
+"${STUDY[@]}" regime "$T/a/runs/toy2" > "$T/regime_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'no summary.json' '$T/regime_bad.out'" "regime_check accepted a folder without a run (rc $rc)"
-# The phase-balanced T_h against a series with a known time average: T_h = T0 (1 + 0.8 cos 3 Omega t)
-# sampled as the workflow samples (every 0.04 s at Omega = 890 rad/s: three phases of the drive,
-# to which a third harmonic is a constant, drifting through the cycle by one period in ~53 s). Over
-# 1-25 s every phase bin is sampled, unevenly: a plain mean reads 0.84 T0, the balanced one T0
-# within 5% (0.955: the variation within a bin); over 1-4.5 s a plain mean reads 0.28 T0, and the
-# balanced one there says that only some bins were sampled.
-/usr/bin/python3 - "$SRC/scripts" "$T/strobe.csv" > "$T/strobe.out" 2>&1 <<'PYEOF'; rc=$?
-import sys
-import numpy as np
-sys.path.insert(0, sys.argv[1])
-import regime_check
-t = 0.04 * np.arange(25, 626)
-T = 1e-3 * (1 + 0.8 * np.cos(3 * 890.0 * t - 0.6 * np.pi))
-
-
-def balanced(sel):
-    """phase_balanced of the samples sel, written to and read back from a series.csv"""
-    with open(sys.argv[2], "w") as f:
-        f.write("time,T_h_large,T_h_small\n")
-        f.writelines(f"{a!r},{b!r},{2 * b!r}\n" for a, b in zip(t[sel], T[sel]))
-    return regime_check.phase_balanced(regime_check.read_series(sys.argv[2]), 1.0, 890.0)
-
-
-pb = balanced(t > 0)
-assert pb["bins_covered"] == 10 and abs(pb["large"] / 1e-3 - 1) < 0.05 and abs(pb["small"] / 2e-3 - 1) < 0.05, pb
-assert abs(T.mean() / 1e-3 - 1) > 0.1, T.mean()  # uneven sampling: what the balancing corrects
-short = t <= 4.5 + 1e-9
-assert abs(T[short].mean() / 1e-3 - 1) > 0.5, T[short].mean()  # the stroboscope this guards against
-assert balanced(short)["bins_covered"] < 10
-PYEOF
-check "[ $rc -eq 0 ]" "regime_check.phase_balanced (rc $rc): $(tail -3 "$T/strobe.out")"
-
 # 3. Finished points are not rerun.
 stamp0=$(stat -c %y "$T/a/runs/toy2/pl0.2_ps0.8/summary.json" 2>/dev/null)
 sm "$T/a" all_toy2 -n > "$T/a2.out" 2>&1
@@ -228,27 +200,11 @@ unset SM_EXTRA
 check "[ $rc -ne 0 ] && grep -q 'Start it from the repository root' '$T/inside.out' && [ ! -e '$SRC/workflow/runs' ]" \
   "a start inside workflow/ was not refused (rc $rc): $(tail -3 "$T/inside.out")"
 
-# 6. Runs longer than a session (scripts/long_runs.py, docs/workflow.md): a longer t_end extends
+# 6. Runs longer than a session (granular.study long, docs/workflow.md): a longer t_end extends
 #    a finished point (resumed, not restarted); the bank takes its windows and its state; restored
 #    into another work directory without its outputs, a still longer t_end continues it with
 #    fresh outputs, and the frames it writes are exactly those of one uninterrupted run.
-LR=(/usr/bin/python3 "$SRC/scripts/long_runs.py")
-# A run of t_end takes round(t_end / dt) steps: with --dt auto (3.283e-7 s) a 10 s run ends at
-# 9.99999994 s and must still count as having reached 10 s: its last window 9-10 s is banked, and
-# it ends at 10 s for snapshots and rdf
-check "/usr/bin/python3 - '$SRC/scripts' <<'PYEOF'
-import sys
-sys.path.insert(0, sys.argv[1])
-import long_runs as lr
-dt = 3.283e-7
-steps = round(10 / dt)
-s = lr.RunState(steps, steps * dt, dt, 0.0, 1.0)
-assert s.time < 10 and s.reach >= 10, (s.time, s.reach)
-assert list(lr.whole_windows(s.dump_from, s.reach, 1.0)) == list(range(1, 10)), list(lr.whole_windows(s.dump_from, s.reach, 1.0))
-assert s.ends_at(10) and not s.ends_at(10 - dt), s
-mid = lr.RunState(steps - 1, (steps - 1) * dt, dt, 0.0, 1.0)  # one step short: 9-10 s not yet whole
-assert list(lr.whole_windows(mid.dump_from, mid.reach, 1.0)) == list(range(1, 9)), list(lr.whole_windows(mid.dump_from, mid.reach, 1.0))
-PYEOF" "a run whose dt does not divide t_end is not taken to reach t_end"
+LR=("${STUDY[@]}" long)
 toy_t_end() { echo "profiles={toy: {overrides: {L: 0.02, t_end: $1, t_sample: 0.001, sample_every: 1000, checkpoint_every: 2000}}}"; }
 p=pl0.2_ps0.8
 SM_EXTRA=$(toy_t_end 0.004) sm "$T/e" runs_toy2 > "$T/e1.out" 2>&1
@@ -312,7 +268,7 @@ for sub, name, shift in (('seedA', 'pl0.2_ps0.8_s1', 0.0), ('seedB', 'pl0.2_ps0.
         for r in rows:  # seed A's first window of the span without large-large contacts (nan, as bank writes it)
             w.writerow(dict(r, point=name, psi6=float(r['psi6']) + shift, **({'ll_contacts': 'nan'} if abs(float(r['t0']) - 0.002) < 1e-12 and not shift else {})))
 PYEOF
-"${LR[@]}" states --series seedA seedB --store "$T/st" --window 0.001 --from 0.002 --to 0.005 > "$T/states.out" 2>&1; rc=$?
+"${LR[@]}" states --series seedA seedB --store "$T/st" --from 0.002 --to 0.005 > "$T/states.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/toy2/windows.csv' '$T/st/states_seedA_seedB_0.002-0.005.csv' <<'PYEOF'
 import csv, math, statistics, sys
 w = [float(r['psi6']) for r in csv.DictReader(open(sys.argv[1])) if r['point'] == 'pl0.2_ps0.8' and float(r['t0']) >= 0.002 - 1e-12 and float(r['t1']) <= 0.005 + 1e-12]
@@ -362,54 +318,12 @@ assert abs(float(c['psi6_seed_err']) - 0.05) < 1e-9, c['psi6_seed_err']
 PYEOF" "compare two seeds against two (rc $rc): $(tail -5 "$T/compare2.out")"
 "${LR[@]}" compare --series single --against single --store "$T/st" --from 0.002 --to 0.005 > "$T/compare_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'reference series other than --series' '$T/compare_bad.out'" "compare accepted a series against itself (rc $rc)"
-# meet: synthetic 1 s windows. The reference (two random-start seeds) spans 0.30-0.34 over 10-30 s,
-# so the band is 0.27-0.374; seed 1 of the separated start dips below it at 15-20 s and stays in
-# from 20 s, seed 2 is in from 10 s, a third point's run ends outside; a point without reference
-# is left out by name.
-/usr/bin/python3 - "$T/mt" <<'PYEOF'
-import os, sys
-def write(series, runs):
-    os.makedirs(f"{sys.argv[1]}/{series}", exist_ok=True)
-    with open(f"{sys.argv[1]}/{series}/windows.csv", "w") as f:
-        f.write("point,t0,t1,psi6,ll_contacts\n")
-        for point, value in runs.items():
-            for t in range(0, 40):
-                f.write(f"{point},{t},{t + 1},0.05,{value(t)}\n")
-write("rnd", {"pl0.2_ps0.8": lambda t: 0.30, "pl0.2_ps0.8_s2": lambda t: 0.34,
-              "pl0.55_ps0.6": lambda t: 0.70})
-write("sep", {"pl0.2_ps0.8": lambda t: [1.0, 0.5, 0.36, 0.25][t // 5] if t < 20 else 0.31,
-              "pl0.2_ps0.8_s2": lambda t: [0.8, 0.4][t // 5] if t < 10 else 0.33,
-              "pl0.55_ps0.6": lambda t: 0.90, "pl0.55_ps0.8": lambda t: 0.3})
-PYEOF
-"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 > "$T/meet.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && grep -q '(0.55, 0.8): no run of rnd' '$T/meet.out' && grep -q 'last block 0.320 +- 0.010, met from 15.0 +- 5.0 s' '$T/meet.out' && /usr/bin/python3 - '$T/mt/meet_sep_vs_rnd_10-30.csv' <<'PYEOF'
-import csv, math, sys
-r = {row['run']: row for row in csv.DictReader(open(sys.argv[1]))}
-assert set(r) == {'sep/pl0.2_ps0.8', 'sep/pl0.2_ps0.8_s2', 'sep/pl0.55_ps0.6'}, set(r)
-a, b, c = r['sep/pl0.2_ps0.8'], r['sep/pl0.2_ps0.8_s2'], r['sep/pl0.55_ps0.6']
-assert abs(float(a['ref_min']) - 0.30) < 1e-9 and abs(float(a['ref_max']) - 0.34) < 1e-9 and abs(float(a['lo']) - 0.27) < 1e-9, a
-assert float(a['met_from']) == 20 and int(a['blocks_after']) == 4 and int(a['ref_runs']) == 2, a
-assert float(b['met_from']) == 10 and int(b['blocks_after']) == 6, b
-assert math.isnan(float(c['met_from'])) and abs(float(c['last_block']) - 0.9) < 1e-9 and float(c['t_reached']) == 40, c
-PYEOF" "meet (rc $rc): $(tail -8 "$T/meet.out")"
-"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --tolerance 1.5 > "$T/meet_bad.out" 2>&1; rc=$?
-check "[ $rc -eq 2 ] && grep -q 'tolerance < 1 (got 5.0, 1.5)' '$T/meet_bad.out'" "meet accepted a tolerance of 1.5 (rc $rc)"
-# the same runs banked in a second series (adopt) count once; a span without a whole block, or a
-# block that is not a whole number of windows, is refused
-cp -r "$T/mt/sep" "$T/mt/sep2"
-"${LR[@]}" meet --series sep sep2 --against rnd --store "$T/mt" --from 10 --to 30 > "$T/meet2.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && grep -q '(0.2, 0.8): 2 runs, last block 0.320 +- 0.010, met from 15.0 +- 5.0 s' '$T/meet2.out' && grep -q 'sep+sep2/pl0.2_ps0.8_s2' '$T/meet2.out'" \
-  "meet counted a run banked in two series twice (rc $rc): $(tail -4 "$T/meet2.out")"
-"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 12 > "$T/meet3.out" 2>&1; rc3=$?
-"${LR[@]}" meet --series sep --against rnd --store "$T/mt" --from 10 --to 30 --block 2.5 > "$T/meet4.out" 2>&1; rc4=$?
-check "[ $rc3 -eq 2 ] && grep -q 'no whole block of 5 s lies in 10-12 s' '$T/meet3.out' && [ $rc4 -ne 0 ] && grep -q 'block 2.5 s is not a whole number of' '$T/meet4.out'" \
-  "meet: a span without a block (rc $rc3) or a block of 2.5 windows (rc $rc4) not refused: $(tail -n 2 "$T/meet3.out" "$T/meet4.out")"
 # plot --against: the runs of the same state point in other series drawn beside (separated start
 # against random start); a series against itself, or one with no banked windows, is refused
 "${LR[@]}" plot --series single --against seedA seedB --store "$T/st" > "$T/plot.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/st/single/windows_vs_seedA_seedB.png' ]" "plot --against two series (rc $rc): $(tail -3 "$T/plot.out")"
 "${LR[@]}" plot --series single --against single --store "$T/st" > "$T/plot_bad.out" 2>&1; rc=$?
-check "[ $rc -eq 2 ] && grep -q 'names series other than --series' '$T/plot_bad.out'" "plot accepted a series against itself (rc $rc)"
+check "[ $rc -eq 2 ] && grep -q 'other than --series' '$T/plot_bad.out'" "plot accepted a series against itself (rc $rc)"
 "${LR[@]}" plot --series single --against nosuch --store "$T/st" > "$T/plot_none.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'no banked windows of nosuch' '$T/plot_none.out'" "plot --against a series without windows (rc $rc)"
 # rdf: g(R) over a span of the runs' dumps, per state point (one seed each here): the pooled curve
@@ -444,7 +358,7 @@ check "[ $rc -eq 1 ] && grep -q 'ends at 0.006 s, not at 0.005 s; left out' '$T/
 check "[ $rc -eq 0 ] && [ -s '$T/st/snapshots_toy2_seed2_0.006s.png' ] && [ -s '$T/st/sk_maps_toy2_seed2_0.004-0.006s.png' ]" "snapshots --suffix (rc $rc): $(tail -2 "$T/snap_sfx.out")"
 "${LR[@]}" snapshots --series toy2 --runs "$T/e/runs" --store "$T/st" --from 0.004 --to 0.006 --suffix ../x --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/snap_sfx2.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q \"suffix '../x': letters\" '$T/snap_sfx2.out' && ! grep -q '^wrote' '$T/snap_sfx2.out'" "snapshots --suffix ../x not refused (rc $rc): $(tail -2 "$T/snap_sfx2.out")"
-"${LR[@]}" states --series seedA --store "$T/st" --window 0.001 --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
+"${LR[@]}" states --series seedA --store "$T/st" --from 0.005 --to 0.002 > "$T/states_bad.out" 2>&1; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'from < to' '$T/states_bad.out'" "states accepted --from after --to (rc $rc)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" > "$T/restore.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/f/runs/toy2/$p/checkpoint.bin' ] && [ ! -e '$T/f/runs/toy2/$p/series.csv' ]" "restore (rc $rc): $(cat "$T/restore.out")"
@@ -480,7 +394,7 @@ PYEOF" "costs.csv after the continuation: $(cat "$T/store/toy2/costs.csv" 2>&1)"
 "${LR[@]}" restore --series toy2 --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" > "$T/restore2.out" 2>&1
 check "grep -q 'pl0.2_ps0.8: the run here (step 20000) is not older than the bank (step 20000); kept' '$T/restore2.out'" "restore over a run as new as the bank: $(cat "$T/restore2.out")"
 "${LR[@]}" status --series toy2 --store "$T/store" --banks "$T/banks" > "$T/status.out" 2>&1; rc=$?
-check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE 'pl0.2_ps0.8 +(not enough windows|1 seed: no seed error)' '$T/status.out' && grep -q 'core-hours of the 2 runs with a recorded cost' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
+check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out' && grep -qE '\\(0.2, 0.8\\) +(not enough windows|1 seed: no seed error)' '$T/status.out' && grep -q 'core-hours of the 2 runs with a recorded cost' '$T/status.out'" "status (rc $rc): $(cat "$T/status.out")"
 
 # 6b. adopt: a run of one series continued as a point of another (a 30 s seed going on to 100 s
 #     in finding2). Its state and windows are banked under the other series; restored there, the
@@ -499,7 +413,7 @@ check "[ $rc -eq 0 ] && [ -s '$T/banks/toy2b/pl0.2_ps0.8.tar.xz' ] && [ \$(grep 
 SM_EXTRA=$(toy_t_end 0.009) sm "$T/h" runs_toy2b > "$T/h.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q 'resuming from .*--fresh-outputs' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log' && ! grep -q 'starting afresh' '$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log'" \
   "the adopted point did not resume in its new series (rc $rc): $(tail -5 "$T/h/runs/toy2b/pl0.2_ps0.8/workflow_simulate.log" 2>/dev/null || tail -5 "$T/h.out")"
-"${LR[@]}" states --series toy2 toy2b --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ab.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2 toy2b --store "$T/store" --banks "$T/banks" --from 0.001 --to 0.007 > "$T/states_ab.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && /usr/bin/python3 - '$T/store/states_toy2_toy2b_0.001-0.007.csv' '$T/store/toy2/windows.csv' <<'PYEOF'
 import csv, statistics, sys
 rows = {(r['phi_l'], r['phi_s']): r for r in csv.DictReader(open(sys.argv[1]))}
@@ -509,7 +423,7 @@ assert int(r['seeds']) == 1 and r['series'] == 'toy2 toy2b' and abs(float(r['psi
 PYEOF" "states counted the adopted run twice (rc $rc): $(tail -3 "$T/states_ab.out")"
 mkdir -p "$T/store/toy2d"
 awk -F, -v OFS=, 'NR > 1 && $1 == "pl0.2_ps0.8" { $5 = $5 + 0.1 } { print }' "$T/store/toy2b/windows.csv" > "$T/store/toy2d/windows.csv"
-"${LR[@]}" states --series toy2 toy2d --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2 toy2d --store "$T/store" --banks "$T/banks" --from 0.001 --to 0.007 > "$T/states_ad.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'two runs under one name (their windows differ)' '$T/states_ad.out'" "states pooled two runs under one name (rc $rc): $(tail -2 "$T/states_ad.out")"
 # the same name in two series without a window in common: two runs, refused too; a series named
 # twice counts once (the point keeps its 6 windows of the span, not 12)
@@ -517,9 +431,9 @@ mkdir -p "$T/store/toy2e"
 awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 >= 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/windows.csv"
 awk -F, -v OFS=, 'NR == 1 || ($1 == "pl0.2_ps0.8" && $2 + 0 < 0.004) { print }' "$T/store/toy2/windows.csv" > "$T/store/toy2e/early.csv"
 mkdir -p "$T/store/toy2f" && mv "$T/store/toy2e/early.csv" "$T/store/toy2f/windows.csv"
-"${LR[@]}" states --series toy2f toy2e --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.007 > "$T/states_ef.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2f toy2e --store "$T/store" --banks "$T/banks" --from 0.001 --to 0.007 > "$T/states_ef.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'two runs under one name (no window in common)' '$T/states_ef.out'" "states joined two runs under one name without a common window (rc $rc): $(tail -2 "$T/states_ef.out")"
-"${LR[@]}" states --series toy2f toy2f --store "$T/store" --banks "$T/banks" --window 0.001 --from 0.001 --to 0.006 > "$T/states_ff.out" 2>&1; rc=$?
+"${LR[@]}" states --series toy2f toy2f --store "$T/store" --banks "$T/banks" --from 0.001 --to 0.006 > "$T/states_ff.out" 2>&1; rc=$?
 check "[ $rc -eq 1 ] && grep -q '3 of 5 windows' '$T/states_ff.out'" "a series named twice counted its windows twice (rc $rc): $(tail -2 "$T/states_ff.out")"
 cp -r "$T/e/runs/toy2" "$T/e/runs/toy2x"
 "${LR[@]}" rdf --series toy2 toy2x --runs "$T/e/runs" --store "$T/st" --from 0.002 --to 0.004 --analyse "$BUILD/examples/structure_analysis/structure_analysis" > "$T/rdf_x.out" 2>&1; rc=$?

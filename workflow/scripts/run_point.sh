@@ -10,7 +10,7 @@
 #     apart from --t-end and --free-flight: resume, to the t_end asked for now (a longer t_end
 #     extends the run; one before the checkpoint is refused), on the free-flight path asked for
 #     now (a series may move a long run to the faster path; config.json records the step). A run without its outputs (restored from the bank of
-#     scripts/long_runs.py) resumes with --fresh-outputs. For an interrupted run this continues it; for a run that had finished
+#     granular.study long) resumes with --fresh-outputs. For an interrupted run this continues it; for a run that had finished
 #     (Snakemake reruns it, e.g. after an edit of the Snakefile) it only rewrites summary.json
 #     from the final checkpoint, in a second: runs are deterministic, so recomputing a finished
 #     point with the same options would give the same bytes. Delete RUN_DIR to recompute it
@@ -34,7 +34,7 @@ for ((i = 1; i < $#; i++)); do
 done
 echo "run_point: $(date -u +%FT%TZ) on $(hostname)${SLURM_JOB_ID:+ in Slurm job $SLURM_JOB_ID}: $dir"
 if [[ -s "$dir/checkpoint.bin" && -f "$stamp" && "$(without_resumable < "$stamp")" == "$(printf '%s\n' "$want" | without_resumable)" ]]; then
-  # a run restored from its bank (scripts/long_runs.py restore) has no outputs: they start afresh
+  # a run restored from its bank (granular.study long restore) has no outputs: they start afresh
   fresh=(); [[ -e "$dir/series.csv" ]] || fresh=(--fresh-outputs)
   echo "run_point: resuming from $dir/checkpoint.bin ${resumable[*]} ${fresh[*]}"
   "$prog" --resume "$dir" --threads "$threads" "${resumable[@]}" "${fresh[@]}"

@@ -4,12 +4,12 @@
 #
 # First look (issue 12, item 5): 10 s each, one seed, on the skip path, sampled as the seeds
 # series is (0.1 s between frames from 1 s, 1 s windows), so that the windows compare with the
-# three L = 50 mm seeds of the same points over the same span (long_runs.py bank --windows-only,
+# three L = 50 mm seeds of the same points over the same span (granular.study long bank --windows-only,
 # then states; docs/reproduction.md, finding 6).
 #
 # Seed 2 (issue 12, a seed error on every claim row): the same four points with seed 2 (each its
 # own placement of both species), named _s2; the rows without a suffix are seed 1 (the default).
-# long_runs.py pools a point's seeds by the name less its _s<seed>.
+# granular.study long pools a point's seeds by the state point and seed each run's config.json gives.
 #
 # The issue's own points (session 21): (0.2, 1.2) and (0.55, 0.6), which issue 12 item 5 names
 # beside (0.2, 0.8) and (0.55, 0.8), two seeds each, sampled as the rows above.

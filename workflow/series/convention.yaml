@@ -1,7 +1,7 @@
 # Convention check: two ratio-3 state points of the paper run again with the `physical`
 # convention (restitution e = 0.70 as entered; lammps-2021 rebounds at about 0.78). Same seed and
 # start as the ratio3 series, 3 s long (the budget of session 2): compare with the ratio3 points
-# over the same window (scripts/reproduction.py).
+# over the same window (granular.study reproduction).
 description: "ratio 3, physical convention (e = 0.70), L = 50 mm, Gamma = 25"
 defaults:
   free_flight: step   # the path these documented results were run with (skip is the default since 2026-12-21)

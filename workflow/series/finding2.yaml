@@ -7,16 +7,16 @@
 #
 # No session can run 100 s of these points (about 3 core-hours per point), so the runs go on from
 # session to session (docs/workflow.md, "Runs longer than a session"): each session restores the
-# banked states (scripts/long_runs.py restore --series finding2), raises t_end below by what its
+# banked states (granular.study long restore --series finding2), raises t_end below by what its
 # budget allows, runs `snakemake -c2 all_finding2`, and banks the windows and states again
-# (scripts/long_runs.py bank). t_end here is how far the runs have been asked to go so far.
+# (granular.study long bank). t_end here is how far the runs have been asked to go so far.
 #
 # phi_s = 0.45, 0.5 and 0.6 are the runs of the seeds series (30 s, skip path from the start;
 # seeds 151-153, 161-163, 171-173), continued here: the same options apart from t_end, banked into
-# this series at 30 s with `long_runs.py adopt --series finding2 --from-series seeds --points ...`
+# this series at 30 s with `granular.study long adopt --series finding2 --from-series seeds --points ...`
 # (docs/workflow.md), each row added here when its run is adopted. They went to 60 s with a row
 # t_end of 60, then the series t_end to 100 s. At 100 s Psi6 had levelled off at 0.45 and 0.5 (issue 12's
-# criterion, `long_runs.py status --series finding2`): their rows stop at t_end 100, while 0.6-0.8 went on
+# criterion, `granular.study long status --series finding2`): their rows stop at t_end 100, while 0.6-0.8 went on
 # with the series t_end (150 s, 2026-12-22). At 150 s 0.6 and 0.7 had levelled off too; 0.8, still moving,
 # went on with its own rows' t_end and levelled off at 170 s. Run from scratch, the workflow gives the same runs bit for bit.
 description: "finding 2: phi_l = 0.55, phi_s 0.45-0.8, 3 seeds, to >= 100 s (continued across sessions)"

@@ -7,13 +7,14 @@
 # Each run has its own seed, so each has its own placement of both species: no two points of a
 # row share the large spheres' start (in ratio3 every phi_s of a row starts from seed 1's large
 # spheres). seed = 100 + 10 p + r for point p = 0..7 in the order below and seed r = 1..3; the
-# point's name keeps r (_s1.._s3), which scripts/long_runs.py pools as the seeds of one state point.
+# point's name keeps r (_s1.._s3); granular.study long pools the three as the seeds of one state point
+# by their config.json (phi_large, phi_small), not by the name.
 #
 # A run of 30 s costs 0.1-0.5 core-hours (skip path, 4-6 ns per particle-step), one seed of all
 # eight points about 2 core-hours, so a session runs whole seeds to the end: e.g.
 #   snakemake -c2 $(grep -o 'pl[0-9.]*_ps[0-9.]*_s1' workflow/series/seeds.yaml | sed 's|.*|runs/sweep/seeds/&/analysis/summary.json|')
 # or simply `snakemake -c2 all_seeds` where the budget allows all 24; each finished run is kept as
-# its windows (scripts/long_runs.py bank --series seeds --windows-only), not as its state.
+# its windows (granular.study long bank --series seeds --windows-only), not as its state.
 description: "seeds: eight ratio-3 points x 3 seeds, 30 s each"
 defaults:
   d_small: 0.001

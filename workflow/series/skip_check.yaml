@@ -2,7 +2,7 @@
 # point where the two differed most in five seeds each, (0.2, 0.8) with the physical convention,
 # L = 50 mm, 5 s, more seeds, each seed once with --free-flight step and once with skip (the same
 # start; the trajectories part by chaos, so the comparison is statistical:
-# scripts/skip_compare.py --series skip_check). Seeds 1-5 were run in an earlier session.
+# granular.study skip-compare --series skip_check). Seeds 1-5 were run in an earlier session.
 # Snakemake runs the points in its own order; the comparison uses whatever has finished.
 description: "skip vs step, (0.2, 0.8), physical, L = 50 mm, 5 s, seeds 6-15"
 defaults:

@@ -2,7 +2,7 @@
 # ratio 3, L = 50 mm, 5 s, lammps-2021 (the convention of the ratio3 and finding2 series that
 # skip would run), six seeds, each seed once with --free-flight step and once with skip (the same
 # start; the trajectories part by chaos, so the comparison is statistical:
-# scripts/skip_compare.py --series skip_check55; docs/free-flight.md). Psi6 has not levelled off
+# granular.study skip-compare --series skip_check55; docs/free-flight.md). Psi6 has not levelled off
 # at 5 s here (docs/reproduction.md), so the order parameters scatter widely between seeds; the
 # comparison asks whether the two paths' seed means agree within their seed errors.
 description: "skip vs step, (0.55, 0.8), lammps-2021, L = 50 mm, 5 s, seeds 1-6"

@@ -10,13 +10,11 @@ patch null) against phi_s to <out>/<name>.png, and prints a markdown table. The 
 contacts are also given over 1-2 s (`ll_contacts_early_<series>`), against the analysis window,
 to show whether a start (the separated one) is still relaxing.
 
-    python3 scripts/against_ratio3.py [--runs runs/sweep] [--analyse BIN] [--out docs/reproduction]
+    python3 -m granular.study ratio3 [--runs runs/sweep] [--analyse BIN] [--out docs/reproduction]
                                       [--reference docs/reproduction/results.csv] [--series bidisperse bidisperse_separated] [--name bidisperse]
 """
-import argparse
 import math
 import os
-import sys
 
 import matplotlib
 
@@ -98,7 +96,3 @@ def run(args):
                            for n in args.series)
         print(f"| ({r['phi_l']}, {r['phi_s']}) | {cell(r, 'g_contact')} | {cell(r, 'g_outer')} ({cell(r, 'R_outer', '{:.2f}')}) | "
               f"{cell(r, 'll_contacts')} | {early} | {cell(r, 'psi6', '{:.3f}')} | {nulls} | {cell(r, 'S_max')} | {ch} |")
-
-
-if __name__ == "__main__":
-    main()

@@ -18,7 +18,6 @@ levelled off (the change from the fourth to the fifth fifth within its seed erro
 in the middle of a window loses that window: let runs end on a whole window.
 """
 import json
-import math
 import os
 import statistics
 import sys
@@ -221,6 +220,7 @@ def adopt(args):
             if old is not None and old["psi6"] != r["psi6"]:
                 raise SystemExit(f"granular.study: {args.series} already holds another {point} "
                                  f"(Psi6 {old['psi6']} against {r['psi6']} at {r['t0']} s)")
+        os.makedirs(store, exist_ok=True)
         kept = bank_state(folder, point, os.path.join(args.banks, args.series), state.steps, state.time)
         if kept is not None and kept[0] > state.steps:
             print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")

@@ -7,12 +7,10 @@ Writes docs/reproduction/convention_all.csv (paired observables per point, the p
 finished) and convention_all.png (contact peak, large-large contacts and Psi6 against phi_s for
 both conventions), and prints a markdown table for docs/reproduction.md.
 
-    python3 scripts/convention_compare.py [--runs runs/sweep] [--out docs/reproduction]
+    python3 -m granular.study convention [--runs runs/sweep] [--out docs/reproduction]
 """
-import argparse
 import csv
 import os
-import sys
 
 import matplotlib
 
@@ -73,7 +71,3 @@ def run(args):
         print(f"| ({r['phi_l']}, {r['phi_s']}) | {pair('g_contact')} | {pair('ll_contacts')} | "
               f"{r['psi6_lammps2021']:.3f} / {r['psi6_physical']:.3f} +- {r['psi6_err_physical']:.3f} | {pair('psi6_local')} | "
               f"{pair('S_max')} | {pair('T_h_large')} | {r['core_hours']:.2f} |")
-
-
-if __name__ == "__main__":
-    main()

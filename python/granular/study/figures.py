@@ -241,6 +241,8 @@ def compare_figure(args, rows, path):
     fig, axes = plt.subplots(1, len(COMPARE_KEYS), figsize=(20, 3.8))
     test, ref = "+".join(args.series), "+".join(args.against)
     for ax, (key, title, _) in zip(axes, COMPARE_KEYS):
+        if all(math.isnan(r[key]) and math.isnan(r[key + "_ref"]) for r in rows):
+            continue  # a column these series did not bank
         for k, phi_l in enumerate(sorted({r["phi_l"] for r in rows})):
             sel = sorted((r for r in rows if r["phi_l"] == phi_l), key=lambda r: r["phi_s"])
             xs = [r["phi_s"] for r in sel]

@@ -11,7 +11,6 @@
     granular.study long rdf|snapshots --series finding2 --from 80 --to 100 --analyse ...
     granular.study long adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1
 """
-import argparse
 
 from . import bank, dumps, figures, meet
 from .options import fraction_below_one, nonnegative_float, positive_float, positive_int, span_checked

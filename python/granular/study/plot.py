@@ -19,7 +19,7 @@ A run without analysis/ or without the two parameters is skipped with a warning.
 
 One command turns a folder of runs into all figures:
 
-    /usr/bin/python3 scripts/plot_structure.py runs RUNS --out FIGURES
+    /usr/bin/python3 -m granular.study plot runs RUNS --out FIGURES
 
 writes FIGURES/rdf_phil<phi_l>.png (g(R) of all runs with that phi_l in one panel, one curve per
 phi_s), rdf.png (all phi_l side by side, as the paper's figure), sk_<run>.png and sk_maps.png
@@ -30,7 +30,6 @@ floor). Single figures: the subcommands snapshot, rdf, sk and psi6 (see --help).
 Needs python3 with numpy and matplotlib (Debian python3-matplotlib); use /usr/bin/python3.
 """
 
-import argparse
 import glob
 import json
 import math
@@ -72,7 +71,6 @@ def read_last_dump_frame(path, frame=-1):
         raise ValueError(f"{path}: no ITEM: TIMESTEP, not a LAMMPS text dump")
     with open(path, "r") as f:
         f.seek(starts[frame])
-        lines = []
         header = {}
         item = None
         for line in f:
@@ -146,14 +144,14 @@ def load_runs(runs_dir):
         analysis = os.path.join(folder, "analysis")
         summary = os.path.join(folder, "summary.json")
         if not os.path.isdir(analysis):
-            print(f"plot_structure: skipping {name}: no analysis/ folder", file=sys.stderr)
+            print(f"granular.study plot: skipping {name}: no analysis/ folder", file=sys.stderr)
             continue
         try:
             with open(summary) as f:
                 params = json.load(f)["parameters"]
             phi_l, phi_s = float(params["phi_large"]), float(params["phi_small"])
         except (OSError, KeyError, ValueError, TypeError) as e:
-            print(f"plot_structure: skipping {name}: {summary} lacks parameters.phi_large/phi_small ({e})",
+            print(f"granular.study plot: skipping {name}: {summary} lacks parameters.phi_large/phi_small ({e})",
                   file=sys.stderr)
             continue
         run = {"name": name, "folder": folder, "analysis": analysis, "phi_l": phi_l, "phi_s": phi_s}
@@ -275,7 +273,7 @@ def save(fig, path):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=150, bbox_inches="tight")
     plt.close(fig)
-    print(f"plot_structure: wrote {path}")
+    print(f"granular.study plot: wrote {path}")
 
 
 def run_label(r):
@@ -283,10 +281,22 @@ def run_label(r):
 
 
 # ----------------------------------------------------------------------------- commands
+def panel_grid(n, row_height):
+    """A figure of n panels, five to a row: (figure, axes, columns)."""
+    ncol = min(5, n)
+    nrow = math.ceil(n / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, row_height * nrow), squeeze=False)
+    return fig, axes, ncol
+
+
+def panel_title(i, r):
+    return rf"({chr(97 + i % 26)}) ({r['phi_l']:g}, {r['phi_s']:g})"
+
+
 def cmd_runs(args):
     runs = load_runs(args.runs)
     if not runs:
-        print(f"plot_structure: no usable run folder in {args.runs}", file=sys.stderr)
+        print(f"granular.study plot: no usable run folder in {args.runs}", file=sys.stderr)
         return 2
     out = args.out
     groups = {}
@@ -303,11 +313,9 @@ def cmd_runs(args):
         draw_rdf(ax_all, curves, rf"({letter}) $\phi_l^{{\mathrm{{2D}}}} = {phi_l:g}$")
     save(fig_all, os.path.join(out, "rdf.png"))
     # S(k) maps
-    ncol = min(5, len(runs))
-    nrow = math.ceil(len(runs) / ncol)
-    fig_all, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 2.9 * nrow), squeeze=False)
+    fig_all, axes, ncol = panel_grid(len(runs), 2.9)
     for i, r in enumerate(runs):
-        title = rf"({chr(97 + i % 26)}) ({r['phi_l']:g}, {r['phi_s']:g})"
+        title = panel_title(i, r)
         fig, ax = plt.subplots(figsize=(4.2, 3.6))
         im = draw_sk(ax, r["analysis"], title, log=not args.linear, k_lim=args.k_lim)
         fig.colorbar(im, ax=ax, label=r"$S^{\mathrm{2D}}(\mathbf{k})$")
@@ -323,11 +331,9 @@ def cmd_runs(args):
     # snapshots
     with_dump = [r for r in runs if r["dump"]]
     if with_dump:
-        ncol = min(5, len(with_dump))
-        nrow = math.ceil(len(with_dump) / ncol)
-        fig_all, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 3.0 * nrow), squeeze=False)
+        fig_all, axes, _ = panel_grid(len(with_dump), 3.0)
         for i, r in enumerate(with_dump):
-            title = rf"({chr(97 + i % 26)}) ({r['phi_l']:g}, {r['phi_s']:g})"
+            title = panel_title(i, r)
             fig, ax = plt.subplots(figsize=(5, 5))
             draw_snapshot(ax, r["dump"], title=title)
             save(fig, os.path.join(out, f"snapshot_{r['name']}.png"))
@@ -336,7 +342,7 @@ def cmd_runs(args):
             ax.axis("off")
         save(fig_all, os.path.join(out, "snapshots.png"))
     else:
-        print("plot_structure: no dump file in the run folders: no snapshot", file=sys.stderr)
+        print("granular.study plot: no dump file in the run folders: no snapshot", file=sys.stderr)
     # Psi6
     fig, ax = plt.subplots(figsize=(4.5, 3.6))
     draw_psi6(ax, runs)
@@ -354,7 +360,7 @@ def cmd_snapshot(args):
 def cmd_rdf(args):
     labels = args.labels or [os.path.basename(os.path.normpath(f)) for f in args.folders]
     if len(labels) != len(args.folders):
-        print("plot_structure: --labels needs one label per folder", file=sys.stderr)
+        print("granular.study plot: --labels needs one label per folder", file=sys.stderr)
         return 2
     colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(args.folders)))
     fig, ax = plt.subplots(figsize=(4.5, 3.6))
@@ -374,7 +380,7 @@ def cmd_sk(args):
 def cmd_psi6(args):
     runs = load_runs(args.runs)
     if not runs:
-        print(f"plot_structure: no usable run folder in {args.runs}", file=sys.stderr)
+        print(f"granular.study plot: no usable run folder in {args.runs}", file=sys.stderr)
         return 2
     fig, ax = plt.subplots(figsize=(4.5, 3.6))
     draw_psi6(ax, runs)

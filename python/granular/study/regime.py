@@ -15,7 +15,7 @@ one-size control, judged from a run's dump and series:
   a fluid has relative displacements that keep growing (by more than 5% of d_l over the second
   half of the dumps).
 
-    python3 scripts/regime_check.py RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
+    python3 -m granular.study regime RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
                                     [--plot out.png] [--snapshots out.png] [--pooled-json out.json]
 
 --plot draws, per run, T_h of both species in 1 s means and the rms relative xy displacement of
@@ -34,7 +34,6 @@ g(R) (the largest g at R/d_l 0.9-1.2 in analysis/rdf.csv, where the run has been
 JSON as they were; a run named as one already given is left out with a note. Two runs of one
 state point with the same seed, or ending at different times, are refused (exit status 2).
 """
-import argparse
 import csv
 import json
 import os

@@ -25,15 +25,13 @@ run's summary.json, series.csv, dump.lammpstrj and analysis/), and writes to --o
 
 Usage (from the repository root, after `snakemake -c2 all_ratio3 all_convention`):
 
-    /usr/bin/python3 scripts/reproduction.py --runs runs/sweep \
+    /usr/bin/python3 -m granular.study reproduction --runs runs/sweep \
         --analyse build/examples/structure_analysis/structure_analysis --out docs/reproduction
 
 Window analyses are cached in <point>/windows/ (delete them to recompute).
 """
 
-import argparse
 import csv
-import json
 import math
 import os
 import subprocess
@@ -283,25 +281,8 @@ def add_arguments(ap):
                     help="points of the main series drawn in convergence.png")
 
 
-def run(args):
-    if not is_program(args.analyse):
-        print(f"reproduction: {args.analyse} is not an executable structure_analysis", file=sys.stderr)
-        return 2
-    os.makedirs(args.out, exist_ok=True)
-
-    main_pts = points_of(args.runs, args.series)
-    conv_pts = points_of(args.runs, args.convention_series)
-    ext_pts = analyse_extended(args.runs, args.extended_series, args.analyse)
-    if not main_pts:
-        print(f"reproduction: no analysed point under {args.runs}/{args.series}", file=sys.stderr)
-        return 2
-    records = [point_record(args.series, f, args.analyse) for f in main_pts] + \
-              [point_record(args.convention_series, f, args.analyse) for f in conv_pts] + \
-              [point_record(args.extended_series, f, args.analyse) for f in ext_pts]
-    records.sort(key=lambda r: (r["series"] != args.series, r["phi_l"], r["phi_s"]))
-    write_csv(os.path.join(args.out, "results.csv"), records)
-
-    # --- successive windows
+def window_rows(args, main_pts, conv_pts, ext_pts):
+    """The successive windows of every point (windows.csv): its rows and {(series, point, t0): analysis folder}."""
     wrows, wfolders = [], {}
     for series, pts in ((args.series, main_pts), (args.convention_series, conv_pts),
                         (args.extended_series, ext_pts)):
@@ -322,8 +303,11 @@ def run(args):
                 row.update(rdf_peaks(wf))
                 wrows.append(row)
     write_csv(os.path.join(args.out, "windows.csv"), wrows)
+    return wrows, wfolders
 
-    # --- convergence figure: g(R) per window for the chosen points, Psi6 per window
+
+def convergence_figure(args, wrows, wfolders):
+    """convergence.png: g(R) per window for the chosen points, Psi6 per window."""
     conv = [c for c in args.converge if any(r["point"] == c and r["series"] == args.series for r in wrows)]
     if conv:
         fig, axes = plt.subplots(1, len(conv) + 1, figsize=(4.5 * (len(conv) + 1), 3.6), squeeze=False)
@@ -347,7 +331,9 @@ def run(args):
         ax.legend(fontsize=8, frameon=False)
         save(fig, os.path.join(args.out, "convergence.png"))
 
-    # --- the extended points: Psi6 and local order per window over the whole run
+
+def extended_figure(args, wrows, wfolders):
+    """convergence_extended.png: the extended points' Psi6 and local order per window over the whole run; returns their names."""
     ext_names = sorted({r["point"] for r in wrows if r["series"] == args.extended_series})
     if ext_names:
         fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6))
@@ -374,16 +360,24 @@ def run(args):
         rdf_axes(axes[2], "g(R): first and last window")
         axes[2].set_xlim(0, 8)
         save(fig, os.path.join(args.out, "convergence_extended.png"))
-        # S(k) of their last 2 s next to the same point's 3-5 s
-        fig, axes = plt.subplots(1, 2 * len(ext_names), figsize=(4.2 * 2 * len(ext_names), 3.6), squeeze=False)
-        for k, name in enumerate(ext_names):
-            for m, (series, when) in enumerate(((args.series, "3-5 s"), (args.extended_series, "10-12 s"))):
-                im = draw_sk(axes[0][2 * k + m], os.path.join(args.runs, series, name, "analysis"),
-                             f"{name}, {when}", k_lim=8)
-                fig.colorbar(im, ax=axes[0][2 * k + m], shrink=0.8)
-        save(fig, os.path.join(args.out, "sk_extended.png"))
+    return ext_names
 
-    # --- Psi6 per window, every point of the main series
+
+def extended_sk_figure(args, ext_names):
+    """sk_extended.png: S(k) of the extended points' last 2 s next to the same point's 3-5 s."""
+    if not ext_names:
+        return
+    fig, axes = plt.subplots(1, 2 * len(ext_names), figsize=(4.2 * 2 * len(ext_names), 3.6), squeeze=False)
+    for k, name in enumerate(ext_names):
+        for m, (series, when) in enumerate(((args.series, "3-5 s"), (args.extended_series, "10-12 s"))):
+            im = draw_sk(axes[0][2 * k + m], os.path.join(args.runs, series, name, "analysis"),
+                         f"{name}, {when}", k_lim=8)
+            fig.colorbar(im, ax=axes[0][2 * k + m], shrink=0.8)
+    save(fig, os.path.join(args.out, "sk_extended.png"))
+
+
+def psi6_windows_figure(args, wrows):
+    """psi6_windows.png: Psi6 per window, every point of the main series."""
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
     names = sorted({(r["phi_l"], r["phi_s"], r["point"]) for r in wrows if r["series"] == args.series})
     colours = plt.cm.viridis(np.linspace(0, 0.9, len(names)))
@@ -398,8 +392,9 @@ def run(args):
     ax.legend(fontsize=6, frameon=False, ncol=2, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     save(fig, os.path.join(args.out, "psi6_windows.png"))
 
-    # --- g(R) peaks against phi_s (finding 1)
-    main_rec = [r for r in records if r["series"] == args.series]
+
+def peaks_figure(args, main_rec):
+    """peaks.png: the g(R) peaks and contacts against phi_s (finding 1)."""
     fig, axes = plt.subplots(1, 3, figsize=(13.5, 3.6))
     for phi_l, c in zip(sorted({r["phi_l"] for r in main_rec}), ("C0", "C1", "C2", "C3", "C4")):
         rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
@@ -420,7 +415,9 @@ def run(args):
         ax.legend(fontsize=8, frameon=False)
     save(fig, os.path.join(args.out, "peaks.png"))
 
-    # --- snapshots at the start (t = 0) and the end of the run, one figure per phi_l
+
+def snapshot_figures(args, main_rec):
+    """snapshots_phil<phi_l>.png: the start (t = 0) and the end of each run, one figure per phi_l."""
     for phi_l in sorted({r["phi_l"] for r in main_rec}):
         rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
         fig, axes = plt.subplots(2, len(rs), figsize=(2.6 * len(rs), 5.4), squeeze=False)
@@ -431,7 +428,9 @@ def run(args):
                           title=f"({phi_l:g}, {r['phi_s']:g}), t = {r['t_end']:g} s")
         save(fig, os.path.join(args.out, f"snapshots_phil{phi_l:g}.png"))
 
-    # --- global and local hexatic order against phi_s (findings 2 and 3)
+
+def order_figure(args, main_rec):
+    """psi6_global_local.png: global and local hexatic order against phi_s (findings 2 and 3)."""
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
     for phi_l, c in zip(sorted({r["phi_l"] for r in main_rec}), ("C0", "C1", "C2", "C3", "C4")):
         rs = sorted([r for r in main_rec if r["phi_l"] == phi_l], key=lambda r: r["phi_s"])
@@ -450,7 +449,9 @@ def run(args):
         ax.legend(fontsize=8, frameon=False)
     save(fig, os.path.join(args.out, "psi6_global_local.png"))
 
-    # --- convention comparison: the same window of both series
+
+def convention_figure(args, conv_pts, wrows, wfolders):
+    """convention.png and convention.csv: the same window of both conventions."""
     crow = []
     if conv_pts:
         fig, axes = plt.subplots(1, len(conv_pts), figsize=(4.5 * len(conv_pts), 3.6), squeeze=False)
@@ -477,6 +478,35 @@ def run(args):
             rdf_axes(ax, f"{name}, window {t0:g}-{t0 + args.window:g} s")
         save(fig, os.path.join(args.out, "convention.png"))
         write_csv(os.path.join(args.out, "convention.csv"), crow)
+    return crow
+
+
+def run(args):
+    if not is_program(args.analyse):
+        print(f"reproduction: {args.analyse} is not an executable structure_analysis", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+
+    main_pts = points_of(args.runs, args.series)
+    conv_pts = points_of(args.runs, args.convention_series)
+    ext_pts = analyse_extended(args.runs, args.extended_series, args.analyse)
+    if not main_pts:
+        print(f"reproduction: no analysed point under {args.runs}/{args.series}", file=sys.stderr)
+        return 2
+    records = [point_record(args.series, f, args.analyse) for f in main_pts] + \
+              [point_record(args.convention_series, f, args.analyse) for f in conv_pts] + \
+              [point_record(args.extended_series, f, args.analyse) for f in ext_pts]
+    records.sort(key=lambda r: (r["series"] != args.series, r["phi_l"], r["phi_s"]))
+    write_csv(os.path.join(args.out, "results.csv"), records)
+    wrows, wfolders = window_rows(args, main_pts, conv_pts, ext_pts)
+    convergence_figure(args, wrows, wfolders)
+    extended_sk_figure(args, extended_figure(args, wrows, wfolders))
+    psi6_windows_figure(args, wrows)
+    main_rec = [r for r in records if r["series"] == args.series]
+    peaks_figure(args, main_rec)
+    snapshot_figures(args, main_rec)
+    order_figure(args, main_rec)
+    crow = convention_figure(args, conv_pts, wrows, wfolders)
     write_tables(os.path.join(args.out, "tables.md"), records, wrows, crow, args)
     return 0
 

@@ -1,8 +1,8 @@
 """The state points of a series, as the workflow runs them (docs/workflow.md).
 
 One module for the two readers of workflow/series/*.yaml: the Snakefile, which runs the points,
-and scripts/long_runs.py, which must know the options a point is run with before it banks a run
-of another series under that point's name (`long_runs.py adopt`). A point's options are the
+and granular.study long, which must know the options a point is run with before it banks a run
+of another series under that point's name (`long adopt`). A point's options are the
 config's defaults:, then the series' defaults:, then the row, then the profile's overrides:; they
 are given to vibrated_mixture sorted by key, as --key value, floats by repr, booleans in lower
 case. run_point.sh compares that text with the run's workflow_args.txt before it resumes a run,

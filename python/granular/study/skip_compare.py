@@ -9,9 +9,8 @@ standard error follow, and the difference skip - step is reported in units of th
 error. Only the runs of the series are pooled (seeds 1-5 of an earlier session are quoted in
 docs/free-flight.md, not read here).
 
-    python3 scripts/skip_compare.py [--runs runs/sweep] [--series skip_check] [--analyse build/.../structure_analysis]
+    python3 -m granular.study skip-compare [--runs runs/sweep] [--series skip_check] [--analyse build/.../structure_analysis]
 """
-import argparse
 import functools
 import json
 import math
