@@ -41,7 +41,7 @@ def add_arguments(ap):
 
 
 def run(args):
-    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference).values()}
+    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference, args.error).values()}
     rows = {}
     for series in args.series:
         for folder in rp.points_of(args.runs, series):  # the analysed points only

@@ -22,7 +22,11 @@ from . import reproduction as rp  # noqa: E402
 KEYS = ["g_contact", "g_outer", "ll_contacts", "psi6", "psi6_err", "psi6_local", "S_max", "T_h_large", "T_z_large"]
 
 
-def reference_rows(path):
+def reference_rows(path, error):
+    """The ratio3 rows of a results.csv (granular.study reproduction), by point; a missing file is
+    refused through error (exit 2)."""
+    if not os.path.exists(path):
+        error(f"{path}: no results.csv (written by granular.study reproduction) to compare with")
     with open(path) as f:
         return {r["point"]: r for r in csv.DictReader(f) if r["series"] == "ratio3"}
 
@@ -34,7 +38,7 @@ def add_arguments(ap):
 
 
 def run(args):
-    ref = reference_rows(os.path.join(args.out, "results.csv"))
+    ref = reference_rows(os.path.join(args.out, "results.csv"), args.error)
     rows = []
     for folder in rp.points_of(args.runs, args.series):
         rec = rp.point_record(args.series, folder, args.analyse)

@@ -44,6 +44,8 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import LogNorm, Normalize  # noqa: E402
 
+from .options import positive_float  # noqa: E402
+
 LARGE_COLOUR = "#f2c200"  # yellow
 SMALL_COLOUR = "#5b2a86"  # purple
 DUMP_PATTERNS = ("*.dump", "*.lammpstrj", "dump*")
@@ -394,7 +396,7 @@ def add_arguments(p):
     r.add_argument("runs", help="folder holding one sub-folder per run")
     r.add_argument("--out", default="figures", help="output folder (default: figures)")
     r.add_argument("--linear", action="store_true", help="linear colour scale for S(k) (default: log)")
-    r.add_argument("--k-lim", type=float, default=None, help="S(k) maps: show |k_x|, |k_y| d_l <= K")
+    r.add_argument("--k-lim", type=positive_float, default=None, help="S(k) maps: show |k_x|, |k_y| d_l <= K (> 0)")
     r.set_defaults(cmd=cmd_runs)
     s = sub.add_parser("snapshot", help="discs to scale from a LAMMPS dump frame")
     s.add_argument("dump")
@@ -413,7 +415,7 @@ def add_arguments(p):
     k.add_argument("--out", required=True)
     k.add_argument("--title", default=None)
     k.add_argument("--linear", action="store_true")
-    k.add_argument("--k-lim", type=float, default=None)
+    k.add_argument("--k-lim", type=positive_float, default=None, help="show |k_x|, |k_y| d_l <= K (> 0)")
     k.set_defaults(cmd=cmd_sk)
     q = sub.add_parser("psi6", help="Psi6 against phi_s for each phi_l")
     q.add_argument("runs")

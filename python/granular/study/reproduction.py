@@ -44,6 +44,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .plot import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
+from .options import positive_float  # noqa: E402
 from .runs import load_json  # noqa: E402
 
 
@@ -276,7 +277,7 @@ def add_arguments(ap):
     ap.add_argument("--convention-series", default="convention")
     ap.add_argument("--extended-series", default="extended",
                     help="folder of points continued for longer (workflow/scripts/extend_point.sh)")
-    ap.add_argument("--window", type=float, default=1.0, help="convergence window length [s]")
+    ap.add_argument("--window", type=positive_float, default=1.0, help="convergence window length [s] (> 0)")
     ap.add_argument("--converge", nargs="+", default=["pl0.2_ps0.8", "pl0.55_ps0.7", "pl0.55_ps0.8"],
                     help="points of the main series drawn in convergence.png")
 

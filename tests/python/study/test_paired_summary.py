@@ -1,7 +1,6 @@
 import math
 import statistics
 
-import pytest
 
 
 def test_paired_summary_pools_the_pairs_of_every_log(tmp_path, study):

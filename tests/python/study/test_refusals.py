@@ -33,6 +33,9 @@ SPAN = ["--from", "1", "--to", "5"]
     (["paired", "--series", "s", "--build", "b", "--span", "0"], "argument --span: 0 must be > 0"),
     (["paired", "--series", "s", "--build", "/nonexistent"], "--build /nonexistent: /nonexistent/examples/vibrated_mixture/vibrated_mixture is not built"),
     (["regime"], "needs run directories or --add-results"),
+    (["plot", "runs", "r", "--k-lim", "0"], "argument --k-lim: 0 must be > 0"),
+    (["plot", "sk", "f", "--out", "o", "--k-lim", "-3"], "argument --k-lim: -3 must be > 0"),
+    (["reproduction", "--window", "0"], "argument --window: 0 must be > 0"),
 ])
 def test_bad_option_exits_2_naming_the_value(args, message, study):
     rc, out, err = study(*args)
@@ -71,3 +74,16 @@ def test_bank_refuses_to_mix_window_widths(tmp_path, study):
     rc, _, err = study("long", "bank", "--series", "s", "--runs", tmp_path / "runs", "--store", tmp_path / "store",
                        "--banks", tmp_path / "banks", "--window", "2")
     assert rc == 1 and "holds windows of 1 s; --window 2 would mix widths" in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["reproduction", "--analyse", "/nonexistent"], "/nonexistent is not an executable structure_analysis"),
+    (["skip-compare", "--runs", "/nonexistent"], "no finished step and skip runs of one state point in /nonexistent/skip_check"),
+    (["convention", "--runs", "/nonexistent", "--out", "/nonexistent"], "/nonexistent/results.csv: no results.csv"),
+    (["ratio3", "--runs", "/nonexistent", "--reference", "/nonexistent.csv"], "/nonexistent.csv: no results.csv"),
+    (["plot", "runs", "/nonexistent"], "no usable run folder in /nonexistent"),
+    (["plot", "snapshot", "/nonexistent.lammpstrj"], "the following arguments are required: --out"),
+])
+def test_the_other_groups_refuse_what_they_cannot_read(args, message, study):
+    rc, out, err = study(*args)
+    assert rc == 2 and message in err, (rc, out, err)
