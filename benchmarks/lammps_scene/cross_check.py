@@ -27,12 +27,11 @@ import json
 import math
 import os
 import shlex
-import sys
 import time
 
+import interpreter_check  # noqa: F401,E402 (first: numpy or the interpreter to use)
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 
 OBS = [("T_h_large", "T_h large [m^2/s^2]"), ("T_z_large", "T_z large [m^2/s^2]"),

@@ -31,7 +31,7 @@ import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import interpreter_check  # noqa: F401,E402 (first: numpy or the interpreter to use)
 import common  # noqa: E402
 
 SCENES = [  # name, phi_l, phi_s, d_s

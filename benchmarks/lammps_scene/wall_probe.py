@@ -21,7 +21,7 @@ import argparse
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import interpreter_check  # noqa: F401,E402 (first: numpy or the interpreter to use)
 import common  # noqa: E402
 
 
