@@ -14,11 +14,15 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+try:  # the first python3 on the PATH may lack them: name the interpreter instead of a traceback
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+    import numpy as np  # noqa: E402
+except ModuleNotFoundError as missing:
+    print(f"{sys.argv[0]}: {sys.executable} has no {missing.name}; run it with /usr/bin/python3 "
+          f"(Debian's python3-numpy, python3-matplotlib: scripts/install_deps.sh)", file=sys.stderr)
+    sys.exit(2)
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = ["1mm-1mm", "3mm-1mm", "1mm-wall"]

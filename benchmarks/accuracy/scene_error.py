@@ -37,8 +37,12 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-
-import numpy as np
+try:  # the first python3 on the PATH may lack them: name the interpreter instead of a traceback
+    import numpy as np
+except ModuleNotFoundError as missing:
+    print(f"{sys.argv[0]}: {sys.executable} has no {missing.name}; run it with /usr/bin/python3 "
+          f"(Debian's python3-numpy: scripts/install_deps.sh)", file=sys.stderr)
+    sys.exit(2)
 
 ROOT = Path(__file__).resolve().parents[2]
 BUILT_VM = ROOT / "build/examples/vibrated_mixture/vibrated_mixture"

@@ -15,8 +15,12 @@ import json
 import math
 import os
 import sys
-
-import numpy as np
+try:  # the first python3 on the PATH may lack them: name the interpreter instead of a traceback
+    import numpy as np
+except ModuleNotFoundError as missing:
+    print(f"{sys.argv[0]}: {sys.executable} has no {missing.name}; run it with /usr/bin/python3 "
+          f"(Debian's python3-numpy: scripts/install_deps.sh)", file=sys.stderr)
+    sys.exit(2)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REF = os.path.join(os.path.dirname(HERE), "data", "lammps_reference.json")

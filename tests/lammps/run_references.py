@@ -32,8 +32,12 @@ import os
 import subprocess
 import sys
 import tempfile
-
-import numpy as np
+try:  # the first python3 on the PATH may lack them: name the interpreter instead of a traceback
+    import numpy as np
+except ModuleNotFoundError as missing:
+    print(f"{sys.argv[0]}: {sys.executable} has no {missing.name}; run it with /usr/bin/python3 "
+          f"(Debian's python3-numpy: scripts/install_deps.sh)", file=sys.stderr)
+    sys.exit(2)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
