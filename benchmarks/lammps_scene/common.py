@@ -8,6 +8,7 @@ Use /usr/bin/python3 (numpy, scipy). No state is kept between calls.
 """
 from __future__ import annotations
 
+import importlib.util
 import math
 import os
 import platform
@@ -200,27 +201,18 @@ def parse_time_v(text: str) -> dict:
 # ---------------------------------------------------------------------------------------------
 # Files
 
-def read_dump(path: str):
-    """Yield (step, columns) for each frame of a LAMMPS text dump, columns a dict of arrays sorted
-    by id. Reads both codes' dumps (ITEM: ATOMS id type radius x y z vx vy vz)."""
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                return
-            if not line.startswith("ITEM: TIMESTEP"):
-                continue
-            step = int(f.readline())
-            f.readline()  # ITEM: NUMBER OF ATOMS
-            n = int(f.readline())
-            f.readline()  # BOX BOUNDS
-            box = [tuple(map(float, f.readline().split()[:2])) for _ in range(3)]
-            names = f.readline().split()[2:]
-            rows = [f.readline() for _ in range(n)]
-            a = np.array(" ".join(rows).split(), dtype=float).reshape(n, len(names))
-            cols = {k: a[:, i] for i, k in enumerate(names)}
-            order = np.argsort(cols["id"], kind="stable")
-            yield step, {k: v[order] for k, v in cols.items()}, box
+def _study_module(name: str):
+    """A module of the study tools (python/granular/study/<name>.py), loaded from its file (these
+    scripts run without the package on the path): one dump reader for both."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "granular", "study", name + ".py")
+    spec = importlib.util.spec_from_file_location(f"granular_study_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+# (step, columns sorted by id, box) per frame of a LAMMPS text dump, of either code
+read_dump = _study_module("dump").read_dump
 
 
 def last_dump_frame(path: str):

@@ -41,32 +41,23 @@ import sys
 
 import numpy as np
 
+from .dump import read_dump
 from .stats import mean_err
 
 
 def dump_frames(path):
     """Yields (timestep, box lengths (lx, ly), type array, xy array) per frame of a text dump
-    (ITEM: ATOMS with id, type, x, y, rows sorted by id); a truncated last frame ends the frames."""
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                return
-            if not line.startswith("ITEM: TIMESTEP"):
-                continue
-            step = int(f.readline())
-            f.readline()  # ITEM: NUMBER OF ATOMS
-            n = int(f.readline())
-            f.readline()  # ITEM: BOX BOUNDS
-            box = [[float(v) for v in f.readline().split()[:2]] for _ in range(3)]
-            names = f.readline().split()[2:]
-            values = " ".join(f.readline() for _ in range(n)).split()
-            if len(values) != n * len(names):  # a truncated last frame
-                return
-            a = np.array(values, dtype=float).reshape(n, len(names))
-            a = a[np.argsort(a[:, names.index("id")], kind="stable")]
-            yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), a[:, names.index("type")].astype(int), \
-                a[:, [names.index("x"), names.index("y")]]
+    (dump.read_dump); a truncated last frame ends the frames."""
+    frames = read_dump(path)
+    while True:
+        try:
+            step, cols, box = next(frames)
+        except StopIteration:
+            return
+        except ValueError:  # a truncated last frame
+            return
+        yield step, (box[0][1] - box[0][0], box[1][1] - box[1][0]), cols["type"].astype(int), \
+            np.column_stack([cols["x"], cols["y"]])
 
 
 def nearest_image(d, lx, ly):
