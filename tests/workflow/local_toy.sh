@@ -402,7 +402,7 @@ check "[ $rc -eq 0 ] && grep -qE '^pl0.55_ps0.6 +0.001-0.008 +7 ' '$T/status.out
 #     states and rdf count a run that two series hold once, and refuse two runs under one name.
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, t_end: 0.5, free_flight: step}\n' > "$T/series/toy2b.yaml"
 printf 'points:\n  - {phi_large: 0.2, phi_small: 0.8, d_small: 0.001, seed: 7}\n' > "$T/series/toy2c.yaml"
-LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" --series-dir "$T/series" --profile toy --from-series toy2 --points pl0.2_ps0.8)
+LRA=("${LR[@]}" adopt --runs "$T/f/runs" --store "$T/store" --banks "$T/banks" --series-dir "$T/series" --config "$SRC/workflow/config.yaml" --profile toy --from-series toy2 --points pl0.2_ps0.8)
 "${LRA[@]}" --series toy2c > "$T/adopt_bad.out" 2>&1; rc=$?
 check "[ $rc -ne 0 ] && grep -q 'differ in --seed (1 against 7)' '$T/adopt_bad.out' && [ ! -e '$T/store/toy2c' ]" \
   "adopt of a point with another seed was not refused (rc $rc): $(cat "$T/adopt_bad.out")"

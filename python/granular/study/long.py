@@ -12,10 +12,10 @@
     granular.study long adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1
 """
 
+import os
+
 from . import bank, dumps, figures, meet
 from .options import fraction_below_one, nonnegative_float, positive_float, positive_int, span_checked
-
-ONE_SERIES = ("bank", "restore", "adopt", "status", "plot", "table")
 
 
 def common(p, several):
@@ -106,6 +106,10 @@ def check(p, args):
         p.error(f"--against {' '.join(against)}: needs reference series other than --series ({' '.join(series)})")
     if args.command == "adopt" and args.from_series == args.series:
         p.error(f"--from-series {args.from_series}: needs another series than --series")
+    if args.command == "adopt" and not os.path.isfile(args.config):
+        p.error(f"--config {args.config}: no such file (the workflow's config.yaml: run from the repository root, or give it)")
+    if args.command == "adopt" and not os.path.isdir(args.series_dir):
+        p.error(f"--series-dir {args.series_dir}: no such folder (the series files: run from the repository root, or give it)")
     if args.command == "meet" and not bank.whole_windows(args.t_from, args.t_to, args.block):
         p.error(f"--block {args.block:g}: no whole block of {args.block:g} s lies in {args.t_from:g}-{args.t_to:g} s")
 

@@ -1,4 +1,6 @@
 """Every refusal of a bad option: exit status 2 and a message that names the value and the range."""
+import sys
+
 import pytest
 
 from conftest import constant_run, write_windows
@@ -28,6 +30,10 @@ SPAN = ["--from", "1", "--to", "5"]
     (["long", "plot", "--series", "s", "--mark", "-2"], "argument --mark: -2 must be >= 0"),
     (["long", "adopt", "--series", "s", "--from-series", "s", "--points", "p"], "--from-series s: needs another series than --series"),
     (["long", "restore"], "the following arguments are required: --series"),
+    (["long", "adopt", "--series", "s", "--from-series", "t", "--points", "p", "--config", "/nonexistent.yaml"],
+     "--config /nonexistent.yaml: no such file"),
+    (["long", "adopt", "--series", "s", "--from-series", "t", "--points", "p", "--config", sys.executable,
+      "--series-dir", "/nonexistent"], "--series-dir /nonexistent: no such folder"),
     (["long", "nosuch"], "invalid choice: 'nosuch'"),
     (["nosuch"], "invalid choice: 'nosuch'"),
     (["paired", "--series", "s", "--build", "b", "--span", "0"], "argument --span: 0 must be > 0"),
