@@ -1,7 +1,7 @@
 # The physical convention at all ten ratio-3 state points of the paper: the same points, seed
 # and start as the ratio3 series (lammps-2021, which rebounds at e ~ 0.78), with `physical`
 # (rebounds at e = 0.70 as entered), 5 s each (analysis over the last 2 s), to see how much of
-# each finding depends on the convention (docs/reproduction.md, "Convention at every point").
+# each finding depends on the convention (docs/reproduction.md, "The contact convention").
 # Ordered cheapest first, so that a session that runs out of time has finished whole rows.
 description: "ratio 3, physical convention (e = 0.70), L = 50 mm, Gamma = 25, 5 s"
 defaults:
