@@ -232,14 +232,17 @@ def last_dump_frame(path: str):
     return last
 
 
-def dump_to_data(frame, scene: Scene, path: str, rho: float | None = None) -> dict:
+def dump_to_data(frame, scene: Scene, path: str, rho: float | None = None, z_shift: float = 0.0,
+                 keep_wall_overlaps: bool = False) -> dict:
     """Write a dump frame as a LAMMPS data file (atom_style sphere, box 0..L x 0..L x 0..H) that
-    both codes read: positions wrapped into [0, L), velocities kept, angular velocities and
-    tangential histories are not in the dump (both codes start them at zero).
+    both codes read: positions wrapped into [0, L), z moved by z_shift, velocities kept, angular
+    velocities and tangential histories are not in the dump (both codes start them at zero).
 
-    vibrated_mixture --init-from refuses spheres with z - R < 0 or z + R > H, and a sphere resting
-    on a wall overlaps it by up to a micron: such spheres are moved back inside by their overlap
-    (the same file goes to both codes). Returns how many were moved and by how much at most."""
+    By default a sphere that overlaps a wall (resting on it overlaps by up to a micron) is moved
+    back inside by its overlap, so that the state starts without wall contacts. With
+    keep_wall_overlaps the state is kept as it is (vibrated_mixture --init-from takes wall
+    overlaps up to 10% of the radius; a larger one is an error here). The same file goes to both
+    codes. Returns how many spheres were moved and by how much at most."""
     step, c, _ = frame
     rho = scene.rho if rho is None else rho
     x = np.mod(c["x"], scene.L)
@@ -247,11 +250,20 @@ def dump_to_data(frame, scene: Scene, path: str, rho: float | None = None) -> di
     x[x >= scene.L] = 0.0
     y[y >= scene.L] = 0.0
     r = c["radius"]
-    z = np.clip(c["z"], r, scene.H - r)
-    moved = np.abs(z - c["z"])
+    z0 = c["z"] + z_shift
+    if keep_wall_overlaps:
+        deep = np.maximum(r - z0, z0 + r - scene.H) > 0.1 * r
+        if deep.any():
+            raise ValueError(f"{int(deep.sum())} spheres overlap a wall by more than 10% of their radius "
+                             f"(first id {int(c['id'][deep][0])}); allowed: up to 10%")
+        z = z0
+    else:
+        z = np.clip(z0, r, scene.H - r)
+    moved = np.abs(z - z0)
     n = len(r)
     with open(path, "w") as f:
-        f.write(f"# vibrated_mixture dump frame at step {step}, converted by benchmarks/lammps_scene/common.py\n\n")
+        f.write(f"# vibrated_mixture dump frame at step {step}, z shifted by {z_shift!r}, "
+                f"converted by benchmarks/lammps_scene/common.py\n\n")
         f.write(f"{n} atoms\n{int(c['type'].max())} atom types\n\n")
         f.write(f"0 {scene.L!r} xlo xhi\n0 {scene.L!r} ylo yhi\n0 {scene.H!r} zlo zhi\n\nAtoms # sphere\n\n")
         for i in range(n):

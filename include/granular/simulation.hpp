@@ -365,12 +365,12 @@ private:
   /// Phases 3 and 4: pair forces, then wall forces (LAMMPS's order); each thread's tallies go
   /// to its slot. No barrier between them: each thread adds only to the spheres it owns.
   template <class Team>
-  void force_passes(Team tm) {
+  void force_passes(Team tm, force_call call = force_call::step) {
     step_slot& slot = slots_[static_cast<std::size_t>(tm.rank())];
-    slot.pairs = pairs_.run(tm, p_, pair_params_, boundary_, list_, s_.dt);
+    slot.pairs = pairs_.run(tm, p_, pair_params_, boundary_, list_, s_.dt, call);
     tm.master([&] { timer_.lap(profile_.pairs); });
     if constexpr (wall_count > 0)
-      slot.walls = wall_pass_.run(tm, p_, wall_params_, wall_pass_.state(walls_, time()), wall_settings_, n_);
+      slot.walls = wall_pass_.run(tm, p_, wall_params_, wall_pass_.state(walls_, time()), wall_settings_, n_, call);
     tm.barrier();
   }
 
@@ -422,14 +422,16 @@ private:
     return f;
   }
 
-  /// Forces of the current state from scratch (set-up), with the step's own passes.
+  /// Forces of the current state from scratch (set-up), with the step's own passes as a
+  /// set-up call: no time passes, so no contact history is written (docs/model.md, "The
+  /// set-up evaluation"); both engines start from the state this leaves.
   void compute_forces() {
     reserve_threads(1);
     const real g[3] = {s_.gravity[0], s_.gravity[1], s_.gravity[2]};
     const auto v = view();
     for (std::size_t i = 0; i < p_.size(); ++i) reset_force(v, i, g);
     fault_ = {};
-    force_passes(team<false>{});
+    force_passes(team<false>{}, force_call::set_up);
     verdict(team<false>{});
     profile_ = {};
     if (fault_) fault_by_id().raise();

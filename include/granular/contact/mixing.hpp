@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <granular/contact/material.hpp>
+#include <granular/contact/tangential_spring.hpp>
 #include <granular/core/types.hpp>
 
 namespace granular {
@@ -18,7 +19,17 @@ struct contact_coefficients {
   real restitution; ///< mixed e that alpha was computed from
   real friction;    ///< mixed mu
   real rolling_friction = 0; ///< mixed mu_r (rolling resistance laws only)
+  /// A sliding contact with an empty spring: capped at Coulomb, or F_t = 0 (lammps-2021:
+  /// LAMMPS's rule, met in its setup call; docs/conventions.md).
+  empty_spring_slip empty_slip = empty_spring_slip::capped;
 };
+
+namespace detail {
+/// The convention's rule for an empty spring above the Coulomb limit.
+inline empty_spring_slip empty_slip_of(convention c) {
+  return c == convention::lammps_2021 ? empty_spring_slip::zero : empty_spring_slip::capped;
+}
+} // namespace detail
 
 /// Marshall (2009) polynomial fit of Tsuji et al. (1992): alpha as a function of e
 /// (paper eq. 10).
@@ -52,7 +63,7 @@ inline contact_coefficients pair_coefficients(const material& i, const material&
   const real mu = detail::mix_geometric(i.friction, j.friction);
   const real scale = (c == convention::as_printed) ? 2.0 : 1.0; // paper eqs. 7, 8 as printed
   const real mu_r = detail::mix_geometric(i.rolling_friction, j.rolling_friction);
-  return {scale * (4.0 / 3.0) * E_eff, scale * 8.0 * G_eff, tsuji_alpha(e, c), e, mu, mu_r};
+  return {scale * (4.0 / 3.0) * E_eff, scale * 8.0 * G_eff, tsuji_alpha(e, c), e, mu, mu_r, detail::empty_slip_of(c)};
 }
 
 /// Particle-wall coefficients for particle material i against a flat wall of material w.
@@ -65,13 +76,14 @@ inline contact_coefficients wall_coefficients(const material& i, const material&
   case convention::physical: {
     // A rigid plane: only the sphere deforms, E_eff = E/(1-nu^2), G_eff = G/(2-nu).
     const real G = E / (2 * (1 + nu));
-    return {(4.0 / 3.0) * E / (1 - nu * nu), 8.0 * G / (2 - nu), tsuji_alpha(e, c), e, mu, mu_r};
+    return {(4.0 / 3.0) * E / (1 - nu * nu), 8.0 * G / (2 - nu), tsuji_alpha(e, c), e, mu, mu_r, detail::empty_slip_of(c)};
   }
   case convention::lammps_2021:
     // LAMMPS fix wall/gran (2021/2022) mixes the sphere with a wall of the same E, nu with
     // its own formulas: kn = 4/3 E/(2(1-nu)) (sic, 1-nu), kt = E (2-nu)(1+nu)/4 ... see
     // docs/lammps-reference.md for the measurement behind these two lines.
-    return {(4.0 / 3.0) * E / (2 * (1 - nu)), E * (2 - nu) * (1 + nu) / 4.0, tsuji_alpha(e, c), e, mu, mu_r};
+    return {(4.0 / 3.0) * E / (2 * (1 - nu)), E * (2 - nu) * (1 + nu) / 4.0, tsuji_alpha(e, c), e, mu, mu_r,
+            detail::empty_slip_of(c)};
   case convention::as_printed:
     // The wall is "an infinitely large and massive particle" with the pair constants.
     return pair_coefficients(i, i, c);

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <vector>
 
+#include <granular/contact/force_call.hpp>
 #include <granular/contact/interaction.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/sentinel.hpp>
@@ -33,11 +34,13 @@ public:
   }
 
   /// Called by every thread of the team; forces must hold their reset values on entry.
+  /// With force_call::set_up no history is written (contact/force_call.hpp).
   template <class Team, class Particles, class Bnd, class List>
-  pair_tally run(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, List& list, real dt) {
+  pair_tally run(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, List& list, real dt,
+                 force_call call = force_call::step) {
     auto& buf = buffers_[static_cast<std::size_t>(tm.rank())];
     buf.clear();
-    check_rows(tm, p, prm, bnd, list, dt, buf);
+    check_rows(tm, p, prm, bnd, list, dt, call, buf);
     if constexpr (Team::parallel) gather_owned(tm, p);
     pair_tally t;
     const real* __restrict r = p.radius.data();
@@ -58,13 +61,15 @@ public:
   /// One touching pair (entry k of the list): its history marked and the law evaluated.
   template <class Particles, class List>
   [[gnu::noinline]] static contact_record evaluate(const Particles& p, const pair_table<params_type>& prm, List& list,
-                                                   index_t i, index_t j, index_t k, const vec3& d, real r2, real dt) {
+                                                   index_t i, index_t j, index_t k, const vec3& d, real r2, real dt,
+                                                   force_call call = force_call::step) {
     [[maybe_unused]] history_type none{};
     history_type& h = [&]() -> history_type& {
       if constexpr (Law::has_friction) return list.history(k); else return none;
     }();
     if constexpr (Law::has_friction) list.mark_touching(k);
-    return {i, j, sphere_contact<Law>(p, i, j, d, r2, prm(p.species[i], p.species[j]), h, dt)};
+    const auto& pij = prm(p.species[i], p.species[j]);
+    return {i, j, with_history(call, h, dt, [&](history_type& hh, real tau) { return sphere_contact<Law>(p, i, j, d, r2, pij, hh, tau); })};
   }
 
   template <class Particles>
@@ -81,7 +86,7 @@ private:
 
   template <class Team, class Particles, class Bnd, class List>
   void check_rows(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, List& list, real dt,
-                  std::vector<contact_record>& buf) {
+                  force_call call, std::vector<contact_record>& buf) {
     const real* __restrict x = p.position.data()->data();
     const real* __restrict r = p.radius.data();
     const index_t* __restrict partner = list.pairs().partner.data();
@@ -96,7 +101,7 @@ private:
         const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const real rs = ri + r[j];
         if (r2 < rs * rs) [[unlikely]] {
-          buf.push_back(evaluate(p, prm, list, static_cast<index_t>(i), j, k, d, r2, dt));
+          buf.push_back(evaluate(p, prm, list, static_cast<index_t>(i), j, k, d, r2, dt, call));
         } else if constexpr (Law::has_friction) {
           if (list.touching(k)) [[unlikely]] list.forget(k); // the contact opened
         }

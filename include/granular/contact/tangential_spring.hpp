@@ -9,15 +9,30 @@
 //  2. xi += v_t dt;
 //  3. trial force F_t = -k xi - eta_t v_t;
 //  4. if |F_t| > mu |F_n|: scale F_t to mu |F_n| and store only the elastic part,
-//     xi = -(F_t + eta_t v_t)/k.
+//     xi = -(F_t + eta_t v_t)/k; if xi is exactly zero, what `empty_spring_slip` says.
 #include <cmath>
 
 #include <granular/contact/contact_kinematics.hpp>
 
+namespace granular {
+
+/// What the Coulomb limit does to a trial force above mu |F_n| when the stored displacement is
+/// exactly zero. In a step that needs v_t = 0, where F_t = 0 anyway; it happens in a set-up
+/// evaluation (dt = 0: contact/force_call.hpp) of a contact that already slides, whose trial
+/// force is the dashpot alone, -eta_t v_t. The convention chooses (contact/mixing.hpp).
+enum class empty_spring_slip : unsigned char {
+  capped, ///< scaled to mu |F_n| like any force above the limit (physical, as-printed)
+  zero,   ///< F_t = 0, nothing stored: LAMMPS 2021, pair granular and fix wall/gran
+          ///< (docs/lammps-reference.md, tangential history item 4)
+};
+
+} // namespace granular
+
 namespace granular::detail {
 
-inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real k, real eta_t,
-                                    real mu, real normal_force, real dt) {
+inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real k, real eta_t, real mu,
+                                    real normal_force, real dt,
+                                    empty_spring_slip empty) {
   const real limit = mu * std::abs(normal_force);
   const real xn = xi.dot(c.n);
   if (std::abs(xn) * k > 1e-10 * limit) {
@@ -30,6 +45,7 @@ inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real 
   vec3 ft = -k * xi - eta_t * c.vt;
   const real f2 = ft.squaredNorm();
   if (f2 > limit * limit) {
+    if (empty == empty_spring_slip::zero && xi.isZero(0.0)) return vec3::Zero();
     ft *= limit / std::sqrt(f2);
     xi = -(ft + eta_t * c.vt) / k;
   }

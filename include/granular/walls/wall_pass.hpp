@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <granular/contact/force_call.hpp>
 #include <granular/contact/history.hpp>
 #include <granular/contact/interaction.hpp>
 #include <granular/core/sentinel.hpp>
@@ -63,14 +64,15 @@ public:
   bool touching(std::size_t i) const { return touch_[i] != 0; }
 
   /// Called by every thread of the team, after the pair pass (no barrier needed between:
-  /// each thread adds only to the spheres it owns).
+  /// each thread adds only to the spheres it owns). With force_call::set_up no history is
+  /// written (contact/force_call.hpp).
   template <class Team, class Particles>
   wall_tally run(Team tm, Particles& p, const std::vector<params_type>& prm, const std::array<wall_now, count>& ws,
-                 const wall_settings& s, std::int64_t step) {
+                 const wall_settings& s, std::int64_t step, force_call call = force_call::step) {
     wall_tally t;
     const real* __restrict x = p.position.data()->data();
     const real* __restrict r = p.radius.data();
-    tm.for_owned_nowait(p.size(), [&](std::size_t i) { visit(t, p, i, x[3 * i + 2], r[i], prm, ws, s, step); });
+    tm.for_owned_nowait(p.size(), [&](std::size_t i) { visit(t, p, i, x[3 * i + 2], r[i], prm, ws, s, step, call); });
     return t;
   }
 
@@ -117,7 +119,8 @@ private:
   /// Sphere i's height against every wall inline; evaluated out of line when it touches one.
   template <class Particles>
   void visit(wall_tally& t, Particles& p, std::size_t i, real zi, real ri, const std::vector<params_type>& prm,
-             const std::array<wall_now, count>& ws, const wall_settings& s, std::int64_t step) {
+             const std::array<wall_now, count>& ws, const wall_settings& s, std::int64_t step,
+             force_call call = force_call::step) {
     bool touching = false;
     for (std::size_t w = 0; w < count; ++w) touching |= ri > ws[w].s * (zi - ws[w].z);
     if constexpr (Law::has_friction) touching |= touch_[i] != 0;
@@ -126,7 +129,7 @@ private:
       if (f) {
         if (!t.fault) t.fault = f;
       } else {
-        t.contacts += evaluate(p, i, prm, ws, s);
+        t.contacts += evaluate(p, i, prm, ws, s, call);
       }
     }
   }
@@ -150,7 +153,7 @@ private:
   /// Forces of every wall on sphere i (known not to fault); returns its wall contacts.
   template <class Particles>
   [[gnu::noinline]] std::size_t evaluate(Particles& p, std::size_t i, const std::vector<params_type>& prm,
-                                         const std::array<wall_now, count>& ws, const wall_settings& s) {
+                                         const std::array<wall_now, count>& ws, const wall_settings& s, force_call call) {
     std::size_t contacts = 0;
     [[maybe_unused]] history_type none{};
     const real zi = p.position[i].z(), ri = p.radius[i];
@@ -168,8 +171,9 @@ private:
         continue;
       }
       if constexpr (Law::has_friction) touch_[i] |= static_cast<std::uint8_t>(1u << w);
-      const contact_result c = wall_contact<Law>(p, static_cast<index_t>(i), delta, ws[w].side, ws[w].v,
-                                                 prm[p.species[i]], h, s.dt, s.full_radius_lever);
+      const contact_result c = with_history(call, h, s.dt, [&](history_type& hh, real tau) {
+        return wall_contact<Law>(p, static_cast<index_t>(i), delta, ws[w].side, ws[w].v, prm[p.species[i]], hh, tau, s.full_radius_lever);
+      });
       ++contacts;
       p.force[i] += c.force_i;
       if constexpr (Law::has_friction) p.rotation.torque[i] += c.torque_i;
