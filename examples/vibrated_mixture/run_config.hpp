@@ -121,7 +121,7 @@ inline void add_options(CLI::App& app, run_config& c, std::string& dt_text) {
   opt("--thread-probe-steps", c.thread_probe_steps, "with --threads > 1: steps of a probe on 1 and N threads; the run keeps N only if clearly faster (0: no probe)");
   opt("--init", c.init, "random | separated");
   opt("--init-speed", c.init_speed, "rms of each initial velocity component [m/s], normal draws from the seed, no net drift (0: at rest)");
-  app.add_option("--init-from", c.init_from, "start from a LAMMPS data file (atom_style sphere)");
+  app.add_option("--init-from", c.init_from, "start from a LAMMPS data file (atom_style sphere); contacts closed in it start with empty tangential histories, as in a LAMMPS run (docs/model.md, The set-up evaluation)");
   opt("--out", c.out, "output directory");
 }
 

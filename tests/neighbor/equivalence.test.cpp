@@ -246,6 +246,11 @@ TEST_CASE("tangential histories survive Verlet-list rebuilds: same trajectory as
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::size_t before = v.neighbor_builds();
     v.step();
+    // The Verlet run wrapped its positions at this step's rebuild: wrap the reference's too
+    // (its all-pairs list needs no rebuild), so that a contact that begins with a tiny
+    // overlap does not amplify the rounding of two different wraps.
+    if (v.neighbor_builds() != before)
+      for (auto& x : ref.particles().position) box.wrap(x);
     ref.step();
     if (v.neighbor_builds() != before) {
       ++rebuild_steps;
@@ -268,9 +273,10 @@ TEST_CASE("tangential histories survive Verlet-list rebuilds: same trajectory as
                    << dv / vmax << ", |dw|/w " << dw / wmax);
   CHECK(rebuild_steps > 20);
   CHECK(carried > 40);
-  // The all-pairs run never wraps positions after its first build, the Verlet run wraps at
-  // every rebuild: the two differ by rounding (~1e-18 m) that the collisions amplify, but a
-  // lost or misassigned history would change the trajectory by orders of magnitude more.
+  // The all-pairs run never rebuilds; its positions are wrapped when the Verlet run's are, but
+  // before its own drift rather than after it: the two differ by rounding (~1e-19 m) that the
+  // collisions amplify (measured: |dv|/v ~ 1e-13), and a lost or misassigned history would
+  // change the trajectory by orders of magnitude more.
   CHECK(dx <= 1e-13);
   CHECK(dv <= 1e-9 * vmax);
   CHECK(dw <= 1e-9 * wmax);
