@@ -15,8 +15,8 @@ wiggle A (1 - cos Omega t) starts; wall overlaps kept; spins and histories zero.
 
 LAMMPS (benchmarks/lammps_scene/scene.in: pair granular hertz/material + mindlin + tsuji,
 fix wall/gran with wiggle, fix nve/sphere, gravity; ONE run command) runs 200 steps of dt = 4e-7 s
-and dumps every step at %.17g; the JSON keeps steps 1, 10 and 200 (step 1 is where the set-up
-call shows: its forces give the first half kick):
+and dumps every step at %.17g, and the set-up call (step 0) on its own; the JSON keeps the set-up
+call and steps 1, 10 and 200:
 velocities, spins and forces per sphere in id order, and what the start holds (contacts, and the
 contacts whose dashpot force is above the Coulomb limit at set-up, where LAMMPS gives F_t = 0).
 About 2 s on one core. Needs numpy, scipy and a serial `lmp` with the GRANULAR package.
@@ -39,7 +39,7 @@ import common  # noqa: E402
 
 DATA = os.path.join(ROOT, "tests", "data", "lammps_dense_start.data")
 OUT = os.path.join(ROOT, "tests", "data", "lammps_dense_start.json")
-KEPT = (1, 10, 200)  # LAMMPS dumps no frame at the set-up call (stride() gives steps > 0)
+KEPT = (0, 1, 10, 200)  # 0: the set-up call
 COLUMNS = "id type radius x y z vx vy vz fx fy fz omegax omegay omegaz"
 
 
@@ -117,11 +117,12 @@ def above_cap(kn, delta, reff, meff, vn, vt, alpha, mu):
 
 def run_lammps(sc: common.Scene, work: str) -> dict:
     dump, log = os.path.join(work, "dense.dump"), os.path.join(work, "log.lammps")
+    setup = os.path.join(work, "setup.dump")
     cmd = common.lmp_cmd(sc, DATA, KEPT[-1], log, dump=dump, dfirst=1, devery=1, thermo=KEPT[-1])
-    cmd += ["-var", "dumpcols", COLUMNS, "-var", "dumpfloat", "%.17g"]
+    cmd += ["-var", "dumpcols", COLUMNS, "-var", "dumpfloat", "%.17g", "-var", "setupdump", "1", "-var", "setupfile", setup]
     common.run_lmp(cmd, log)
     frames = {}
-    for step, c, _ in common.read_dump(dump):
+    for step, c, _ in list(common.read_dump(setup)) + list(common.read_dump(dump)):
         if step in KEPT:
             frames[str(step)] = {name: np.column_stack([c[prefix + a] for a in "xyz"]).tolist()
                                  for name, prefix in (("v", "v"), ("omega", "omega"), ("f", "f"))}
@@ -145,7 +146,7 @@ def main() -> None:
     if list(ids) != sorted(ids) or ids[0] != 1 or ids[-1] != len(ids):
         raise ValueError(f"{DATA}: atom ids must be 1..N in order")
     out = {
-        "description": "dense state with contacts at t = 0; LAMMPS steps 1, 10, 200",
+        "description": "dense state with contacts at t = 0; LAMMPS set-up call (0) and steps 1, 10, 200",
         "lammps": common.lammps_version(), "data": os.path.basename(DATA),
         "scene": {"L": sc.L, "H": sc.H, "E": sc.E, "e": sc.e, "nu": sc.nu, "mu": sc.mu, "rho": sc.rho, "A": sc.A,
                   "omega": sc.omega, "g": sc.g, "dt": sc.dt, "skin": sc.skin},

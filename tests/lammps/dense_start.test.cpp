@@ -1,9 +1,9 @@
 // The lammps-2021 convention against Debian's LAMMPS on a dense shaken state that starts with
 // contacts, pairs and walls (tests/data/lammps_dense_start.json, written by
 // tests/lammps/dense_start.py from tests/data/lammps_dense_start.data): from the same data
-// file, every sphere's velocity, spin and force after 1, 10 and 200 steps (the first half
-// kick of step 1 uses the set-up forces) equal LAMMPS's to round-off, on the step engine and
-// on the skip engine. Before the
+// file, every sphere's force at the set-up call (LAMMPS's step 0, before the first step) and
+// its velocity, spin and force after 1, 10 and 200 steps equal LAMMPS's to round-off, on the
+// step engine and on the skip engine. Before the
 // set-up evaluation wrote no history, the spheres in contact at t = 0 were off by up to
 // 1e-3 m/s from step 1 on.
 #include <catch2/catch.hpp>
@@ -109,13 +109,15 @@ TEST_CASE("lammps-2021: the reference state starts with pair and wall contacts, 
 TEST_CASE("lammps-2021: a dense start with contacts follows LAMMPS for 200 steps, both engines", "[lammps][setup][skip]") {
   // Round-off only: the two codes sum forces in different orders (and the skip engine moves a
   // sleeper on its exact parabola, not by Verlet's drift), and the contacts amplify those last
-  // bits step by step. Measured, relative to the largest value: 3e-15 at step 1, 1.4e-12 at
-  // step 10, 2.3e-10 at step 200 (skip engine; the step engine 10-100 times less). A set-up
-  // call that writes the history, or caps an empty spring, is off by 7e-3 from step 1 on.
+  // bits step by step. Measured, relative to the largest value: 2e-15 at set-up, 3e-15 at
+  // step 1, 1.4e-12 at step 10, 2.3e-10 at step 200 (skip engine; the step engine 10-100 times
+  // less). A set-up call that caps an empty spring is off by 0.013 N at set-up (5% of the
+  // largest force); one that writes the history, or caps, by 4.8e-3 m/s from step 1 on.
   const std::pair<int, real> frames[] = {{1, 1e-13}, {10, 1e-11}, {200, 1e-9}};
   for (const bool skip : {false, true}) {
     INFO((skip ? "skip engine" : "step engine"));
     sim_t s = make(skip);
+    check_frame(s, 0, 1e-13); // the set-up call: no step yet
     int done = 0;
     for (const auto& [step, rel] : frames) {
       s.run(step - done);

@@ -69,7 +69,9 @@ public:
     }();
     if constexpr (Law::has_friction) list.mark_touching(k);
     const auto& pij = prm(p.species[i], p.species[j]);
-    return {i, j, with_history(call, h, dt, [&](history_type& hh, real tau) { return sphere_contact<Law>(p, i, j, d, r2, pij, hh, tau); })};
+    return {i, j, with_history(call, h, dt, [&](history_type& hh, real tau) {
+              return sphere_contact<Law>(p, i, j, d, r2, pij, hh, tau);
+            })};
   }
 
   template <class Particles>

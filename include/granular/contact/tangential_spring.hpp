@@ -17,9 +17,9 @@
 namespace granular {
 
 /// What the Coulomb limit does to a trial force above mu |F_n| when the stored displacement is
-/// exactly zero. In a step that needs v_t = 0, where F_t = 0 anyway; it happens in a set-up
-/// evaluation (dt = 0: contact/force_call.hpp) of a contact that already slides, whose trial
-/// force is the dashpot alone, -eta_t v_t. The convention chooses (contact/mixing.hpp).
+/// exactly zero. In a step xi can be zero only when v_t = 0, where F_t = 0 anyway; it is zero in
+/// the set-up evaluation (dt = 0: contact/force_call.hpp) of a contact that is already closed,
+/// whose trial force is then the dashpot alone, -eta_t v_t. The convention chooses (mixing.hpp).
 enum class empty_spring_slip : unsigned char {
   capped, ///< scaled to mu |F_n| like any force above the limit (physical, as-printed)
   zero,   ///< F_t = 0, nothing stored: LAMMPS 2021, pair granular and fix wall/gran
@@ -31,8 +31,7 @@ enum class empty_spring_slip : unsigned char {
 namespace granular::detail {
 
 inline vec3 tangential_spring_force(vec3& xi, const contact_kinematics& c, real k, real eta_t, real mu,
-                                    real normal_force, real dt,
-                                    empty_spring_slip empty) {
+                                    real normal_force, real dt, empty_spring_slip empty) {
   const real limit = mu * std::abs(normal_force);
   const real xn = xi.dot(c.n);
   if (std::abs(xn) * k > 1e-10 * limit) {
