@@ -36,7 +36,7 @@ import sys
 import tarfile
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import interpreter_check  # noqa: F401,E402 (first: numpy or the interpreter to use)
 import common  # noqa: E402
 
 PERTURBATION = 1e-9  # m, along x, of sphere id k in realisation k
