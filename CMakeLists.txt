@@ -8,6 +8,8 @@ option(GRANULAR_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEV
 option(GRANULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 # Off by default: binaries stay portable. On, our own examples/tests/benchmarks use the build
 # machine's instruction set (FMA, AVX2...): faster, and bit-identical only within that build.
+# The Python module `granular` (python/): built whenever pybind11 and a Python with numpy are found.
+option(GRANULAR_BUILD_PYTHON "Build the Python module granular (needs pybind11 and numpy)" ${PROJECT_IS_TOP_LEVEL})
 option(GRANULAR_NATIVE "Compile granular's own programs with -march=native" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -128,6 +130,9 @@ endif()
 
 if(GRANULAR_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(GRANULAR_BUILD_PYTHON AND GRANULAR_BUILD_EXAMPLES)
+  add_subdirectory(python) # after examples: it shares vibrated_mixture's set-up and run
 endif()
 if(GRANULAR_BUILD_TESTS)
   enable_testing()

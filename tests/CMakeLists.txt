@@ -106,3 +106,15 @@ foreach(script IN LISTS workflow_tests)
   add_test(NAME workflow_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(workflow_${name} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS workflow)
 endforeach()
+
+# The Python module (python/) with pytest: one entry for tests/python, run with the interpreter
+# the module was built for, the built package on PYTHONPATH and the programs' paths.
+if(GRANULAR_PYTHON_EXECUTABLE)
+  add_test(NAME python_pytest
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+            GRANULAR_VIBRATED_MIXTURE=$<TARGET_FILE:vibrated_mixture>
+            GRANULAR_STRUCTURE_ANALYSIS=$<TARGET_FILE:structure_analysis>
+            MPLBACKEND=Agg
+            ${GRANULAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_pytest PROPERTIES TIMEOUT 900)
+endif()
