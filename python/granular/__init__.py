@@ -7,7 +7,7 @@ parts of the package (``granular.study``) import without it.
 """
 
 _COMPILED = ("Frame", "read_lammps_dump", "read_lammps_data", "Hexatic", "Psi6Null", "RDF", "StructureFactor",
-             "VibratedMixture")
+             "VibratedMixture", "SimulationError")
 
 __all__ = list(_COMPILED)
 

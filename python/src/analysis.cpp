@@ -28,63 +28,61 @@ struct psi6_null_result {
   std::size_t draws, patches_per_side;
 };
 
-struct hexatic {
-  hexatic_options opt;
-  std::unique_ptr<hexatic_order> h;
+/// The library's functor F behind a Python object: made anew from the options when compute()
+/// is called with reset (the default), else kept to add the frame to the frames before it.
+template <class F, class Options>
+struct frames_of {
+  const char* name;
+  Options opt;
+  std::unique_ptr<F> f;
 
-  hexatic& compute(const py::sequence& box, const points_arg& points, bool reset) {
-    const periodic_box b = box_2d(box);
-    const auto xy = points_2d(points, "points");
-    if (!h || reset) h = std::make_unique<hexatic_order>(opt);
-    py::gil_scoped_release release;
-    h->sample(xy, b, static_cast<real>(h->frames()));
-    return *this;
+  /// The functor for the next frame; true if it was made anew.
+  bool next(bool reset) {
+    if (f && !reset) return false;
+    f = std::make_unique<F>(opt);
+    return true;
   }
-  const hexatic_order& done() const {
-    if (!h) throw py::value_error("Hexatic: call compute(box=..., points=...) first");
-    return *h;
+  const F& done() const {
+    if (!f || f->frames() == 0) throw py::value_error(std::string(name) + ": call compute(box=..., points=...) first");
+    return *f;
   }
 };
 
-struct rdf {
-  rdf_options opt;
-  std::unique_ptr<radial_distribution> g;
+struct hexatic : frames_of<hexatic_order, hexatic_options> {
+  hexatic& compute(const py::sequence& box, const points_arg& points, bool reset) {
+    const periodic_box b = box_2d(box);
+    const auto xy = points_2d(points, "points");
+    next(reset);
+    py::gil_scoped_release release;
+    f->sample(xy, b, static_cast<real>(f->frames()));
+    return *this;
+  }
+};
 
+struct rdf : frames_of<radial_distribution, rdf_options> {
   rdf& compute(const py::sequence& box, const points_arg& points, const std::optional<points_arg>& query, bool reset) {
     const periodic_box b = box_2d(box);
     const auto a = points_2d(points, "points");
     const auto q = query ? points_2d(*query, "query_points") : std::vector<Eigen::Vector2d>{};
-    if (!g || reset) g = std::make_unique<radial_distribution>(opt);
+    next(reset);
     py::gil_scoped_release release;
-    if (query) g->sample(a, q, b);
-    else g->sample(a, b);
+    if (query) f->sample(a, q, b);
+    else f->sample(a, b);
     return *this;
-  }
-  const radial_distribution& done() const {
-    if (!g || g->frames() == 0) throw py::value_error("RDF: call compute(box=..., points=...) first");
-    return *g;
   }
 };
 
-struct structure {
-  structure_factor_options opt;
-  std::unique_ptr<structure_factor> s;
-
+struct structure : frames_of<structure_factor, structure_factor_options> {
   structure& compute(const py::sequence& box, const points_arg& points, bool reset) {
     const periodic_box b = box_2d(box);
     const auto xy = points_2d(points, "points");
-    const bool first = !s || reset;
-    if (first) s = std::make_unique<structure_factor>(opt);
+    const bool first = next(reset);
     py::gil_scoped_release release;
     static std::mutex planner;  // FFTW's planner (first sample) is not thread-safe
     std::unique_lock lock(planner, std::defer_lock);
     if (first) lock.lock();
-    s->sample(xy, b);
+    f->sample(xy, b);
     return *this;
-  }
-  const structure_factor& done() const {
-    if (!s || s->frames() == 0) throw py::value_error("StructureFactor: call compute(box=..., points=...) first");
-    return *s;
   }
   py::array_t<real> map() const {
     const auto& f = done();
@@ -119,7 +117,7 @@ void bind_hexatic(py::module_& m) {
       });
   py::class_<hexatic>(m, "Hexatic", "Hexatic order Psi6 with Voronoi neighbours in a 2D periodic box (analysis/hexatic.hpp)")
       .def(py::init([](std::size_t null_draws, std::size_t null_patches, std::uint64_t seed) {
-             return hexatic{hexatic_options{.null_draws = null_draws, .null_patches = null_patches, .null_seed = seed}, {}};
+             return hexatic{{"Hexatic", hexatic_options{.null_draws = null_draws, .null_patches = null_patches, .null_seed = seed}, {}}};
            }),
            py::kw_only(), py::arg("null_draws") = 64, py::arg("null_patches") = 4, py::arg("seed") = hexatic_options{}.null_seed)
       .def("compute", &hexatic::compute, py::kw_only(), py::arg("box"), py::arg("points"), py::arg("reset") = true,
@@ -138,7 +136,7 @@ void bind_hexatic(py::module_& m) {
       .def_property_readonly("null", [](const hexatic& x) { return null_of(x.done(), true); },
                              "patch null (what structure_analysis reports as patch_null)")
       .def_property_readonly("particle_null", [](const hexatic& x) { return null_of(x.done(), false); })
-      .def_property_readonly("frames", [](const hexatic& x) { return x.h ? x.h->frames() : 0; })
+      .def_property_readonly("frames", [](const hexatic& x) { return x.f ? x.f->frames() : 0; })
       .def_property_readonly("orders", [](const hexatic& x) { return array_1d(x.done().values()); }, "Psi6 per frame")
       .def_property_readonly("mean_order", [](const hexatic& x) { return x.done().mean(); })
       .def_property_readonly("order_stderr", [](const hexatic& x) { return x.done().standard_error(); },
@@ -148,7 +146,7 @@ void bind_hexatic(py::module_& m) {
 void bind_rdf(py::module_& m) {
   py::class_<rdf>(m, "RDF", "g(R) in a 2D periodic box (analysis/rdf.hpp); lengths in units of diameter")
       .def(py::init([](real bin_width, real r_max, real diameter) {
-             rdf x{rdf_options{.diameter = diameter, .bin_width = bin_width, .r_max = r_max}, {}};
+             rdf x{{"RDF", rdf_options{.diameter = diameter, .bin_width = bin_width, .r_max = r_max}, {}}};
              radial_distribution check(x.opt);  // refuses bad options now, with the header's message
              return x;
            }),
@@ -161,7 +159,7 @@ void bind_rdf(py::module_& m) {
                              "block-average standard error per bin (NaN below 2 frames)")
       .def_property_readonly("n_r", [](const rdf& x) { return array_1d(x.done().coordination()); },
                              "running coordination number at each bin's outer edge")
-      .def_property_readonly("frames", [](const rdf& x) { return x.g ? x.g->frames() : 0; });
+      .def_property_readonly("frames", [](const rdf& x) { return x.f ? x.f->frames() : 0; });
 }
 
 void bind_structure_factor(py::module_& m) {
@@ -171,8 +169,8 @@ void bind_structure_factor(py::module_& m) {
              if (n_max.has_value() == k_max.has_value())
                throw py::value_error("StructureFactor: give exactly one of n_max (wave numbers per axis) and k_max");
              if (n_max && *n_max < 1) throw py::value_error("StructureFactor: n_max = " + std::to_string(*n_max) + " must be >= 1");
-             structure x{structure_factor_options{.diameter = diameter, .k_max = k_max.value_or(1.0), .n_max = n_max.value_or(0),
-                                                  .spread = spread}, {}};
+             structure x{{"StructureFactor", structure_factor_options{.diameter = diameter, .k_max = k_max.value_or(1.0),
+                                                                        .n_max = n_max.value_or(0), .spread = spread}, {}}};
              structure_factor check(x.opt);
              return x;
            }),
@@ -190,7 +188,7 @@ void bind_structure_factor(py::module_& m) {
         const auto m = x.done().radial_modes();
         return array_1d(std::vector<std::int64_t>(m.begin(), m.end()));
       })
-      .def_property_readonly("frames", [](const structure& x) { return x.s ? x.s->frames() : 0; });
+      .def_property_readonly("frames", [](const structure& x) { return x.f ? x.f->frames() : 0; });
 }
 
 }  // namespace

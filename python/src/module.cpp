@@ -6,5 +6,5 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "granular's C++ core: LAMMPS readers, Psi6 / g(R) / S(k) analysis, the vibrated mixture";
   granular::python::bind_io(m);
   granular::python::bind_analysis(m);
-
+  granular::python::bind_scene(m);
 }
