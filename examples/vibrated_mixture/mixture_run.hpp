@@ -211,7 +211,7 @@ public:
       choose_threads_once();
       const real window = c_.t_sample - 0.5 * c_.dt, forever = std::numeric_limits<real>::infinity();
       auto sample = [this](const sim_t& s) { sample_series(s); };
-      auto dump = [this](const sim_t& s) { write_dump_frame(dir_.output(1), s.step_count(), s.particles(), lo(), hi(), s.slot_by_id()); };
+      auto dump = [this](const sim_t& s) { write_dump_frame(dir_.output(1), s.step_count(), s.particles(), lo(), hi(), s.slot_by_id(), s.time()); };
       auto keep = [this](const sim_t& s) { checkpoint(); last_good_step_ = s.step_count(); };
       integrate(*sim_, steps_,
                 observers(every(c_.sample_every, sample), every(c_.dump_every > 0 ? c_.dump_every : c_.sample_every, window, forever, dump),

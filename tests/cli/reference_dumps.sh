@@ -6,6 +6,10 @@
 # 30,000-step runs catch a change of rounding anywhere in the step. The runs keep the spheres
 # in their set-up order (--spatial-order 0): a renumbered run sums forces in another order. They
 # are runs of the step path (--free-flight step), the path the checksums were recorded with.
+# The dumps' frames open with ITEM: TIME (added after the checksums were recorded): a dump's
+# checksum is that of the file with its TIME blocks dropped, so every other byte is proven
+# unchanged, and each TIME is checked on its own (one per frame, before ITEM: TIMESTEP, and
+# equal to timestep * dt within the %.16g it is written with).
 # Usage: reference_dumps.sh BUILD_DIR SOURCE_DIR [--record]
 set -u
 V="$1/examples/vibrated_mixture/vibrated_mixture"
@@ -27,8 +31,13 @@ for name in demo dense_physical spread_separated; do
     # shellcheck disable=SC2086
     "$V" --out "$T/$name-$th" "${COMMON[@]}" ${scenes[$name]} --threads $th --thread-probe-steps 0 2>"$T/err"; rc=$?
     check "[ $rc -eq 0 ]" "$name with $th threads: exit $rc: $(tail -2 "$T/err")"
+    d="$T/$name-$th/dump.lammpstrj"
+    times=$(awk '/^ITEM: TIME$/ { t = 1; getline v; next } /^ITEM: TIMESTEP$/ { getline s; n++; if (!t || (v - s * 3e-7)^2 > (1e-15 * v)^2) bad++; t = 0 } END { print n + 0, bad + 0 }' "$d")
+    check "[ '$times' = '6 0' ]" "$name with $th threads: frames, and frames whose ITEM: TIME is missing or not timestep * dt: $times (want 6 0)"
+    awk '/^ITEM: TIME$/ { getline; next } { print }' "$d" > "$d.untimed"
     for f in dump.lammpstrj series.csv; do
-      sum=$(sha256sum "$T/$name-$th/$f" | cut -d' ' -f1)
+      src="$T/$name-$th/$f"; [ "$f" = dump.lammpstrj ] && src="$d.untimed"
+      sum=$(sha256sum "$src" | cut -d' ' -f1)
       echo "$name $f $sum" >> "$T/now.txt"
       [ "${3:-}" = "--record" ] && continue
       want=$(awk -v n="$name" -v f="$f" '$1 == n && $2 == f { print $3 }' "$REF")

@@ -150,6 +150,10 @@ def test_psi6_equals_the_program(program_analysis, module_analysis):
     assert h.particle_null.p95 == s["psi6"]["null"]["p95"]
     assert h.null.fraction_above == s["psi6"]["patch_null"]["fraction_frames_above_p95"]
     assert [r[1] for r in csv_rows(program_analysis / "psi6.csv")] == [g10(v) for v in h.orders]
+    # the dump's ITEM: TIME gives the program its times without --dt
+    assert s["time_unit"] == "ITEM: TIME"
+    assert [r[0] for r in csv_rows(program_analysis / "psi6.csv")] == [g10(f.time) for f in frames]
+    assert all(f.time == pytest.approx(f.step * 3e-7, rel=1e-15) for f in frames)
     local = csv_rows(program_analysis / "psi6_local.csv")
     assert [(r[3], r[4], int(r[6])) for r in local] == [
         (g10(z.real), g10(z.imag), n) for z, n in zip(h.particle_order, h.neighbor_counts)]

@@ -1,8 +1,11 @@
 #pragma once
 // Trajectory frames in LAMMPS text dump format (read by OVITO, LAMMPS read_dump and our
 // structure_analysis): ITEM: ATOMS id type radius x y z vx vy vz. Species s is type s + 1.
+// With a time, the frame opens with ITEM: TIME (seconds, %.16g), as LAMMPS writes it with
+// dump_modify time yes (before ITEM: TIMESTEP), so that readers need no time step to know it.
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,10 +15,12 @@
 namespace granular {
 
 /// One frame, rows in id order: row k is the sphere in slot slot_by_id[k] (simulation::
-/// slot_by_id after a renumbering; empty: slot k), written with id k + 1.
+/// slot_by_id after a renumbering; empty: slot k), written with id k + 1; `time` (if given)
+/// as ITEM: TIME.
 template <bool Rot>
 void write_dump_frame(std::FILE* f, std::int64_t step, const particle_store<Rot>& p, const vec3& lo, const vec3& hi,
-                      const std::vector<index_t>& slot_by_id = {}) {
+                      const std::vector<index_t>& slot_by_id = {}, std::optional<real> time = std::nullopt) {
+  if (time) std::fprintf(f, "ITEM: TIME\n%.16g\n", *time);
   std::fprintf(f, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS pp pp ff\n",
                static_cast<long long>(step), p.size());
   for (int a = 0; a < 3; ++a) std::fprintf(f, "%.10g %.10g\n", lo[a], hi[a]);
