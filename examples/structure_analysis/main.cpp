@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -62,6 +63,7 @@ struct settings {
   std::size_t psi6_null_draws = 64;
   std::size_t psi6_null_patches = 4;
   bool quiet = false;
+  bool timing = false;
 };
 
 std::string num(double v) {
@@ -118,6 +120,10 @@ int run(const settings& s) {
   if (s.from && s.to && *s.from > *s.to) throw input_error("--from is after --to");
   for (const auto& d : s.dumps)
     if (!fs::exists(d)) throw input_error(d + ": no such dump file");
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
 
   std::optional<granular::radial_distribution> rdf;
   std::optional<granular::structure_factor> sk;
@@ -204,6 +210,8 @@ int run(const settings& s) {
     }
   }
   if (frames == 0) throw input_error("no frame in the selected timestep range");
+  const double analysis_seconds = seconds_since(t_start);
+  const auto t_outputs = std::chrono::steady_clock::now();
 
   const fs::path out(s.out);
   std::error_code ec;
@@ -284,6 +292,9 @@ int run(const settings& s) {
     auto o = open_out(out / "summary.json");
     o << j.dump(2) << '\n';
   }
+  if (s.timing)  // on stderr: the outputs stay the same from run to run
+    std::fprintf(stderr, "structure_analysis: timing: read and analysed %zu frames in %.6f s, wrote the outputs in %.6f s\n",
+                 frames, analysis_seconds, seconds_since(t_outputs));
   if (!s.quiet)
     std::cout << "structure_analysis: " << frames << " frames, " << n_large << " particles, Psi6 = " << num(hex.mean())
               << " +- " << num(hex.standard_error()) << " (floor " << num(hex.floor()) << ", null p95 "
@@ -327,6 +338,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 64));
   app.add_flag("--local-psi6", s.local_psi6, "also write psi6_local.csv (per-particle psi6 of the last frame)");
   app.add_flag("--quiet,-q", s.quiet, "no summary line on stdout");
+  app.add_flag("--timing", s.timing, "print on stderr the seconds spent reading and analysing, and writing the outputs");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

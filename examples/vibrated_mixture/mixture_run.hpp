@@ -10,6 +10,7 @@
 // summary.json (summary.partial.json while the run is short of t-end).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -176,9 +177,11 @@ public:
   void extend_to(double t_end) {
     if (!(t_end > sim_->time() - 0.5 * c_.dt) || !std::isfinite(t_end))
       throw invalid_parameter("t-end = " + detail::num(t_end) + " s is before the run's time t = " + detail::num(sim_->time()) + " s");
-    c_.t_end = t_end;
+    run_config extended = c_;
+    extended.t_end = t_end;
     std::vector<std::string> w;
-    validate(c_, w, true);  // t-sample < t-end; the time step was judged at set-up
+    validate(extended, w, true);  // t-sample < t-end; the time step was judged at set-up
+    c_ = extended;
     write_config();
   }
 

@@ -26,6 +26,10 @@ check "summary.json keys" "/usr/bin/python3 -c 'import json,sys; j=json.load(ope
 "$exe" --min-radius 0.001 --from 10 --to 20 --out "$tmp/out2" "$fixture" > /dev/null 2>&1
 check "--min-radius and --from/--to" "[[ $? -eq 0 && \$(wc -l < $tmp/out2/psi6.csv) -eq 3 ]]"
 
+"$exe" --type 1 --timing --quiet --out "$tmp/out3" "$fixture" > "$tmp/log3" 2>&1
+check "--timing prints the seconds on stderr" "grep -Eq 'timing: read and analysed 3 frames in [0-9.]+ s, wrote the outputs in [0-9.]+ s' $tmp/log3"
+check "--timing leaves the outputs as they were" "cmp -s $tmp/out/summary.json $tmp/out3/summary.json && cmp -s $tmp/out/sk.csv $tmp/out3/sk.csv"
+
 # bad input: exit 2 and a message naming the problem
 expect2() {  # name, expected message (regex), args...
   local name=$1 msg=$2

@@ -225,11 +225,10 @@ check "[ $rc -eq 2 ] && grep -q 'is before the checkpoint' '$T/mv.err' && [ ! -e
   "a refused --fresh-outputs resume wrote outputs (rc $rc): $(cat "$T/mv.err"; ls "$T/mv")"
 "$V" --resume "$T/mv" --fresh-outputs 2>"$T/mv.err"; rc=$?
 check "[ $rc -eq 0 ] && $PY - '$T/a' '$T/mv' <<'PYEOF'
-import json, sys
+import json, re, sys
 a, m = sys.argv[1], sys.argv[2]
 def frames(path):
-    text = open(path).read()
-    return {int(f.split(chr(10))[1]): f for f in text.split('ITEM: TIMESTEP')[1:]}
+    return {int(step): time + rest for time, step, rest in re.findall(r'ITEM: TIME\n([^\n]*\n)ITEM: TIMESTEP\n(\d+)\n(.*?)(?=ITEM: TIME\n|\Z)', open(path).read(), re.S)}
 fa, fm = frames(a + '/dump.lammpstrj'), frames(m + '/dump.lammpstrj')
 assert fm and min(fm) == 10000 and fm == {k: v for k, v in fa.items() if k > 9000}, (sorted(fa), sorted(fm))
 ra, rm = open(a + '/series.csv').read().splitlines(), open(m + '/series.csv').read().splitlines()
@@ -251,9 +250,9 @@ check "[ $rc -eq 2 ] && grep -q 'series.csv exists and is not empty' '$T/mv2.err
   "--fresh-outputs replaced existing outputs (rc $rc): $(cat "$T/mv2.err")"
 "$V" --resume "$T/mv" --t-end 0.009 2>"$T/mv3.err"; rc=$?
 check "[ $rc -eq 0 ] && $PY - '$T/long' '$T/mv' <<'PYEOF'
-import sys
+import re, sys
 def frames(path):
-    return {int(f.split(chr(10))[1]): f for f in open(path).read().split('ITEM: TIMESTEP')[1:]}
+    return {int(step): time + rest for time, step, rest in re.findall(r'ITEM: TIME\n([^\n]*\n)ITEM: TIMESTEP\n(\d+)\n(.*?)(?=ITEM: TIME\n|\Z)', open(path).read(), re.S)}
 fl, fm = frames(sys.argv[1] + '/dump.lammpstrj'), frames(sys.argv[2] + '/dump.lammpstrj')
 assert fm == {k: v for k, v in fl.items() if 9000 < k <= 30000}, (sorted(fl), sorted(fm))
 PYEOF" "a plain resume of a continued run differs from the long run (rc $rc): $(tail -1 "$T/mv3.err")"
@@ -272,10 +271,10 @@ EARLY=(--t-end 0.003 --t-sample 0.0003 --sample-every 1000 --checkpoint-every 30
 "$V" --out "$T/so" "${EARLY[@]}" --free-flight step --spatial-order 1 2>"$T/so.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/so0/initial.data' '$T/so/initial.data'" "renumbered run: rc $rc or initial.data differs: $(tail -1 "$T/so.err")"
 check "$PY - '$T/so0' '$T/so' <<'PYEOF'
-import json, sys
+import json, re, sys
 def frames(path):
     out = []
-    for f in open(path).read().split('ITEM: TIMESTEP')[1:]:
+    for f in re.split(r'(?:ITEM: TIME\n[^\n]*\n)?ITEM: TIMESTEP', open(path).read())[1:]:
         rows = f.split('ITEM: ATOMS id type radius x y z vx vy vz')[1].split(chr(10))[1:-1]
         out.append([list(map(float, r.split())) for r in rows])
     return out
@@ -314,10 +313,10 @@ refuse order_default 'spatial-order = 2 needs --free-flight step' --spatial-orde
 "$V" --resume "$T/sw2" --free-flight step 2>"$T/sw2.err"; rc2=$?
 check "[ $rc -eq 0 ] && [ $rc2 -eq 0 ] && grep -q 'free-flight skip from step 4444 on' '$T/sw1.err'" "switched runs: rc $rc/$rc2: $(tail -1 "$T/sw1.err") $(tail -1 "$T/sw2.err")"
 check "$PY - '$T/ste' '$T/sw1' '$T/ffe' '$T/sw2' <<'PYEOF'
-import json, sys
+import json, re, sys
 def frames(path):
     out = []
-    for f in open(path).read().split('ITEM: TIMESTEP')[1:]:
+    for f in re.split(r'(?:ITEM: TIME\n[^\n]*\n)?ITEM: TIMESTEP', open(path).read())[1:]:
         rows = f.split('ITEM: ATOMS id type radius x y z vx vy vz')[1].split(chr(10))[1:-1]
         out.append((int(f.split()[0]), [list(map(float, r.split())) for r in rows]))
     return out

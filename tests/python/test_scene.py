@@ -186,6 +186,8 @@ def test_refusals_of_the_run_folder_and_of_run(tmp_path, short_run):
     m.run(steps=100)
     with pytest.raises(ValueError, match="is before the run's time"):
         m.run(t_end=1e-6)
+    late = granular.VibratedMixture(**dict(SHORT_RUN, t_sample=0.01, t_end=0.02), out=tmp_path / "y")
     with pytest.raises(ValueError, match="t-sample = 0.01 must be in"):
-        granular.VibratedMixture(**dict(SHORT_RUN, t_sample=0.01, t_end=0.02), out=tmp_path / "y").run(t_end=0.005)
+        late.run(t_end=0.005)
+    assert late.t_end == 0.02 and json.loads((tmp_path / "y" / "config.json").read_text())["t_end"] == 0.02
     assert m.step == 100
