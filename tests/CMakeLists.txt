@@ -110,3 +110,16 @@ endforeach()
 # The study tools (python/granular/study/): pytest on synthetic run folders and every refusal.
 add_test(NAME python_study COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/study)
 set_tests_properties(python_study PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python" TIMEOUT 300 LABELS python)
+
+# The Python module (python/) with pytest: tests/python but its study/ (python_study above), run with the interpreter
+# the module was built for, the built package on PYTHONPATH and the programs' paths.
+if(GRANULAR_PYTHON_EXECUTABLE)
+  add_test(NAME python_pytest
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+            GRANULAR_VIBRATED_MIXTURE=$<TARGET_FILE:vibrated_mixture>
+            GRANULAR_STRUCTURE_ANALYSIS=$<TARGET_FILE:structure_analysis>
+            MPLBACKEND=Agg
+            ${GRANULAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+            --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/study)
+  set_tests_properties(python_pytest PROPERTIES TIMEOUT 900)
+endif()

@@ -86,7 +86,7 @@ def split_windows(dump, dt, windows, out_dir):
     def finish(block):
         if not block:
             return True
-        t = int(block.split("\n", 2)[1]) * dt
+        t = int(block.split("ITEM: TIMESTEP\n", 1)[1].split("\n", 1)[0]) * dt
         if t >= end - 1e-9:
             return False
         w = next((w for w in windows if w[0] - 1e-9 <= t < w[1] - 1e-9), None)
@@ -99,7 +99,9 @@ def split_windows(dump, dt, windows, out_dir):
         block = []
         with open(dump) as f:
             for line in f:
-                if line.startswith("ITEM: TIMESTEP") and block:
+                # a frame opens with ITEM: TIME (dumps since it was added) or with ITEM: TIMESTEP
+                opens = line == "ITEM: TIME\n" or (line.startswith("ITEM: TIMESTEP") and block[-2:-1] != ["ITEM: TIME\n"])
+                if opens and block:
                     if not finish("".join(block)):
                         block = []
                         break
