@@ -15,6 +15,7 @@ GROUPS = {
     "paired-summary": ("paired_summary", "summary of free_flight_paired's per-pair lines"),
     "ratio3": ("against_ratio3", "series against the ratio-3 rows of results.csv"),
     "convention": ("convention", "the convention series against the ratio-3 rows of results.csv"),
+    "ring": ("ring", "angular harmonics of S(k) on its first ring per species (m-fold symmetry) against a random null"),
 }
 
 

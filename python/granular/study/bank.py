@@ -46,6 +46,17 @@ def banked_state(tar_path):
     return steps, steps * float(cfg["dt"])
 
 
+def unpack(tar_path, folder):
+    """Unpacks a banked state into folder (made where missing); members that would land outside
+    it are refused (tarfile's data filter, where this Python has it)."""
+    os.makedirs(folder, exist_ok=True)
+    with tarfile.open(tar_path) as t:
+        if hasattr(tarfile, "data_filter"):
+            t.extractall(folder, filter="data")
+        else:
+            t.extractall(folder)
+
+
 def bank_cost(folder, point, store):
     """Records the run's cost to its newest summary in <store>/costs.csv, unless the row there is of
     a later step (a summary lags its checkpoint only after a hard kill: the row then says how far
@@ -254,12 +265,7 @@ def restore(args):
                 raise SystemExit(f"granular.study: {old} exists; move it away before restoring {point}")
             os.rename(folder, old)
             print(f"{point}: the older run here moved to {old}")
-        os.makedirs(folder, exist_ok=True)
-        with tarfile.open(tar_path) as t:
-            if hasattr(tarfile, "data_filter"):
-                t.extractall(folder, filter="data")
-            else:
-                t.extractall(folder)
+        unpack(tar_path, folder)
         print(f"{point}: restored at t = {banked[1]:g} s")
     return 0
 
