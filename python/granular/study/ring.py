@@ -88,10 +88,12 @@ def structure_factor(xy, box, k_hi):
 
 def ring_peak(k, S, k_lo, k_hi, dk):
     """k0: the centre of the radial bin [k_lo + i dk, k_lo + (i + 1) dk) below k_hi with the
-    largest mean S (bins without an allowed k are skipped)."""
+    largest mean S (bins without an allowed k are skipped); None where no bin holds one."""
     edges = np.arange(k_lo, k_hi + 1e-12, dk)
     idx = np.digitize(k, edges) - 1
     means = [S[idx == i].mean() if np.any(idx == i) else -np.inf for i in range(len(edges) - 1)]
+    if not means or max(means) == -np.inf:
+        return None
     i = int(np.argmax(means))
     return 0.5 * (edges[i] + edges[i + 1])
 
@@ -121,7 +123,10 @@ def ring_row(xy, d, box, opts, rng):
     k = np.hypot(kx, ky)
     dk = 2 * np.pi / min(box)
     k0 = ring_peak(np.where(k > 0, k, -1.0), S, k_lo, k_hi, dk)
-    ring = (k > 0) & (np.abs(k - k0) <= 0.5 * opts.ring_width / d)
+    ring = (k > 0) & (np.abs(k - k0) <= 0.5 * opts.ring_width / d) if k0 is not None else np.zeros(k.shape, bool)
+    if not ring.any():
+        raise RefusedInput(f"--k-range {opts.k_range[0]:g} {opts.k_range[1]:g}: no allowed k of the box in it (grid step "
+                           f"{dk * d:.3g} in k d); needs a range of k d that holds the first peak, e.g. 3 9")
     theta = np.arctan2(ky[ring], kx[ring])
     row = {"n": len(xy), "d": f"{d:.6g}", "k_lo_d": f"{opts.k_range[0]:g}", "k_hi_d": f"{opts.k_range[1]:g}",
            "bin_d": f"{dk * d:.4g}", "k0_d": f"{k0 * d:.4g}", "ring_width_d": f"{opts.ring_width:g}",
@@ -165,7 +170,9 @@ def dump_frames(path, every_frame):
     """[(step, columns, box)] of a dump: its last frame, or all of them."""
     frames = []
     for frame in read_dump(path):
-        frames = frames + [frame] if every_frame else [frame]
+        if not every_frame:
+            frames.clear()
+        frames.append(frame)
     return frames
 
 

@@ -20,7 +20,7 @@ def run(cmd, **kw):
 def test_module_help_lists_the_groups():
     r = run([sys.executable, "-m", "granular.study", "--help"])
     assert r.returncode == 0
-    for group in ("long", "plot", "reproduction", "regime", "skip-compare", "paired", "paired-summary", "ratio3", "convention"):
+    for group in ("long", "plot", "reproduction", "regime", "skip-compare", "paired", "paired-summary", "ratio3", "convention", "ring"):
         assert group in r.stdout
 
 

@@ -111,6 +111,7 @@ def test_a_run_folder_gives_its_state_point_and_time(tmp_path, study):
     (["--k-range", "0", "3"], "argument --k-range: 0 must be > 0"),
     (["--ring-width", "0"], "argument --ring-width: 0 must be > 0"),
     (["--draws", "0"], "argument --draws: 0 must be >= 1"),
+    (["--k-range", "0.1", "0.2"], "--k-range 0.1 0.2: no allowed k of the box in it (grid step 0.628 in k d)"),
 ])
 def test_bad_options_exit_2_naming_the_value_and_range(args, message, tmp_path, study):
     dump = write_dump(tmp_path / "x.dump", np.zeros((3, 2)) + [[0, 0], [1e-3, 0], [0, 1e-3]], (0.01, 0.01), 5e-4)
