@@ -6,8 +6,8 @@ set of the same size?
     granular.study ring banks --series finding2 ratio4 --out docs/reproduction/long/ring_harmonics.csv
 
 S(k) is the static structure factor of the sphere centres projected on the periodic xy plane
-(Hansen & McDonald, Theory of Simple Liquids, 4th ed., eq. 4.1.3; include/granular/analysis/
-structure_factor.hpp):
+(Hansen & McDonald, Theory of Simple Liquids, 4th ed. (2013), section 4.1, S(k) = <rho_k rho_-k> / N;
+as in include/granular/analysis/structure_factor.hpp):
 
     S(k) = |rho(k)|^2 / N,   rho(k) = sum_j exp(-i k.r_j),   k = 2 pi (n_x / L_x, n_y / L_y),
 
@@ -33,7 +33,8 @@ level of a disordered set of the same N; it also holds the square grid's own fou
 frames reads the last frame (every frame with --all-frames) of a LAMMPS text dump (a run folder:
 its dump.lammpstrj). banks takes the banked states of data/banks (data/README.md): it unpacks each
 into a scratch folder, continues it with vibrated_mixture --resume --fresh-outputs to its first
-dump frame (one sampling interval, 0.1 s at the default sampling) and analyses that frame.
+dump frame (the next multiple of its dump_every, or else sample_every, steps: 0.002-0.1 s later in
+the banks) and analyses that frame.
 """
 import argparse
 import math
@@ -292,6 +293,7 @@ def run(args):
     if not lo < hi:
         print(f"granular.study: --k-range {lo:g} {hi:g}: needs 0 < LO < HI (in k d)", file=sys.stderr)
         return 2
+    args.m = list(dict.fromkeys(args.m))  # an m given twice is one column
     try:
         return args.cmd(args)
     except RefusedInput as err:

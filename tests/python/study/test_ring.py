@@ -130,3 +130,12 @@ def test_an_empty_frame_or_a_lone_sphere_is_refused(tmp_path, study):
     rc, _, err = study("ring", "frames", tmp_path / "missing", "--out", tmp_path / "o.csv")
     assert rc == 2 and "no dump" in err, err
     assert not (tmp_path / "o.csv").exists()
+
+
+def test_banks_refuses_a_missing_program_or_series(tmp_path, study):
+    rc, _, err = study("ring", "banks", "--series", "s", "--banks", tmp_path, "--program", tmp_path / "none",
+                       "--out", tmp_path / "o.csv")
+    assert rc == 2 and f"--program {tmp_path / 'none'}: not an executable" in err, err
+    rc, _, err = study("ring", "banks", "--series", "s", "--banks", tmp_path, "--program", "/bin/true",
+                       "--out", tmp_path / "o.csv")
+    assert rc == 2 and f"--series s: no folder {tmp_path / 's'} of banked states" in err, err
