@@ -32,28 +32,23 @@ import tempfile
 
 import importlib.util
 
-try:  # the first python3 on the PATH may lack it: name the interpreter instead of a traceback
-    import numpy as np
-except ModuleNotFoundError as missing:
-    print(f"{sys.argv[0]}: {sys.executable} has no {missing.name}; run it with /usr/bin/python3 "
-          f"(Debian's python3-numpy: scripts/install_deps.sh)", file=sys.stderr)
-    sys.exit(2)
-
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 
 
-def _load_common():
-    """benchmarks/lammps_scene/common.py, loaded from its file (no sys.path edit)."""
-    path = os.path.join(ROOT, "benchmarks", "lammps_scene", "common.py")
-    spec = importlib.util.spec_from_file_location("lammps_scene_common", path)
+def _load_scene_module(name):
+    """benchmarks/lammps_scene/<name>.py, loaded from its file (no sys.path edit)."""
+    path = os.path.join(ROOT, "benchmarks", "lammps_scene", name + ".py")
+    spec = importlib.util.spec_from_file_location("lammps_scene_" + name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module  # its dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
 
 
-common = _load_common()
+_load_scene_module("interpreter_check")  # first: numpy, or the interpreter to use
+common = _load_scene_module("common")
+import numpy as np  # noqa: E402 (after the interpreter check)
 
 DATA = os.path.join(ROOT, "tests", "data", "lammps_dense_start.data")
 OUT = os.path.join(ROOT, "tests", "data", "lammps_dense_start.json")
