@@ -27,6 +27,7 @@
 #include <granular/core/work_sharing.hpp>
 #include <granular/integrate/free_flight_schedule.hpp>
 #include <granular/integrate/free_flight_sequencer.hpp>
+#include <granular/integrate/skip_eligibility.hpp>
 #include <granular/neighbor/local_verlet_rows.hpp>
 #include <granular/neighbor/neighbor_list.hpp>
 #include <granular/neighbor/spatial_order.hpp>
@@ -79,12 +80,10 @@ public:
   using pair_pass_type = pair_pass<law>;
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
-  /// Free flight can be skipped when a free sphere feels gravity alone and the loop can tell
-  /// when a contact ended: a law with friction (touch flags) that acts only in contact (a law
-  /// with a force at a distance declares `acts_beyond_contact = true`), a search with a skin.
-  static constexpr bool law_acts_beyond_contact = requires { requires law::acts_beyond_contact; };
-  static constexpr bool can_skip_free_flight = has_friction && !law_acts_beyond_contact && list_type::tracks_displacement &&
-                                               requires(const search_type& s) { { s.skin } -> std::convertible_to<real>; };
+  /// Free flight can be skipped when the scene's policies allow it (integrate/skip_eligibility.hpp:
+  /// an exact-parabola stepper, walls with flight bounds, a contact-only law with touch flags, a
+  /// search with a skin). Else run() is the step path only and the skip path is not compiled.
+  static constexpr bool can_skip_free_flight = SkipEligibleScene<Scene>;
 
   simulation(particles_type particles, pair_table<params_type> pair_params, std::vector<params_type> wall_params,
              walls_type walls, boundary_type boundary, search_type search, run_settings settings)
@@ -107,8 +106,7 @@ public:
     validate_setup();
     wall_pass_.resize(p_.size());
     if (s_.skip_free_flight && !can_skip_free_flight)
-      throw invalid_parameter("skip_free_flight needs a law with friction that acts only in contact and a search with a "
-                              "skin (verlet_list)");
+      throw invalid_parameter("skip_free_flight: this scene runs on the step engine only: " + skip_refusal<Scene>());
     if (s_.spatial_order_every < 0)
       throw invalid_parameter("spatial_order_every = " + std::to_string(s_.spatial_order_every) + " must be >= 0");
     if (s_.spatial_order_every > 0 && s_.skip_free_flight)

@@ -4,6 +4,7 @@
 // (tests/compile_fail/ checks this).
 #include <concepts>
 #include <cstddef>
+#include <type_traits>
 
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <granular/core/types.hpp>
 #include <granular/io/binary_archive.hpp>
 #include <granular/neighbor/pair_list.hpp>
+#include <granular/walls/motion.hpp>
 
 namespace granular {
 
@@ -73,20 +75,48 @@ inline constexpr bool declares_contact_torque = requires { requires bool(L::has_
 template <class L>
 concept ContactTorqueIfDeclared = !declares_contact_torque<L> || ContactTorque<L>;
 
+/// What a force declares about its reach, each as a constant bool (undeclared: false):
+/// `acts_beyond_contact` (it acts between spheres that do not touch, as a cohesive law) and
+/// `changes_free_motion` (it acts on a sphere that touches nothing, as drag or a field). A
+/// declaration that is not a constant expression is rejected: read as "undeclared", it would
+/// let the skip engine put to sleep a sphere that the force still moves.
+template <class F>
+concept DeclaresReach =
+    (!requires { F::acts_beyond_contact; } || requires { typename std::bool_constant<bool(F::acts_beyond_contact)>; }) &&
+    (!requires { F::changes_free_motion; } || requires { typename std::bool_constant<bool(F::changes_free_motion)>; });
+
+/// A force that acts only between touching bodies (a contact law that declares neither flag):
+/// a sphere that touches nothing feels gravity alone, so the skip engine may let it fly.
+template <class F>
+concept ContactOnlyForce = DeclaresReach<F> && !requires { requires bool(F::acts_beyond_contact); } &&
+                           !requires { requires bool(F::changes_free_motion); };
+
 /// A complete contact law, as the force loop uses it. A law that declares the optional torque
-/// hook must provide it with the right signature (ContactTorque), or it is rejected.
+/// hook must provide it with the right signature (ContactTorque), or it is rejected; so is a
+/// law whose reach is misdeclared (DeclaresReach).
 template <class L>
 concept ContactLaw =
     requires { typename L::params; typename L::history_type; { L::has_friction } -> std::convertible_to<bool>; } &&
     requires(const typename L::params& p, const contact_kinematics& c, typename L::history_type& h, real dt) {
       { L::force(p, c, h, dt) } -> std::same_as<contact_force>;
-    } && ContactTorqueIfDeclared<L>;
+    } && ContactTorqueIfDeclared<L> && DeclaresReach<L>;
 
 /// Motion of a wall along its normal: displacement and velocity at time t.
 template <class M>
 concept WallMotion = requires(const M& m, real t) {
   { m.displacement(t) } -> std::convertible_to<real>;
   { m.velocity(t) } -> std::convertible_to<real>;
+};
+
+/// A wall motion that states its flight bounds: `envelope()`, the range of its displacement over
+/// all time; `max_speed()` and `max_acceleration()`, upper bounds of |z_w'| and |z_w''|. The skip
+/// engine's wall search needs them (integrate/free_flight.hpp); a motion without them runs on
+/// the step engine.
+template <class M>
+concept FlightBoundedMotion = WallMotion<M> && requires(const M& m) {
+  { m.envelope() } -> std::same_as<displacement_range>;
+  { m.max_speed() } -> std::convertible_to<real>;
+  { m.max_acceleration() } -> std::convertible_to<real>;
 };
 
 /// A set of flat walls normal to z; `count` is a compile-time constant (0: no wall code).
@@ -133,6 +163,11 @@ concept ParallelNeighborSearch =
       cs.search_row(p, b, i, row);
     };
 
+/// A stepper's declaration of exact free flight (below), when it makes one, is a constant bool.
+template <class I>
+concept DeclaresFreeFlight =
+    !requires { I::exact_free_flight; } || requires { typename std::bool_constant<bool(I::exact_free_flight)>; };
+
 /// A stepper's stage hooks, called per sphere on a raw particle view V by the step sequencer:
 /// begin_step(v, i, h, dt) before the forces (velocity Verlet: half kick and drift) and
 /// end_step(v, i, h) after them (the closing half kick), with h = dt/2.
@@ -140,6 +175,13 @@ template <class I, class V>
 concept Stepper = requires(V& v, std::size_t i, real h, real dt) {
   I::begin_step(v, i, h, dt);
   I::end_step(v, i, h);
-};
+} && DeclaresFreeFlight<I>;
+
+/// A stepper that declares `static constexpr bool exact_free_flight = true`: a sphere under the
+/// constant force m g alone moves on the exact parabola x0 + v0 t + g t^2 / 2, to rounding (so
+/// the skip engine may write its state from the parabola). Velocity Verlet does: its half kicks
+/// sum to v0 + n dt g and each drift is the exact Taylor step of a quadratic.
+template <class I>
+concept ExactFreeFlightStepper = requires { requires bool(I::exact_free_flight); };
 
 } // namespace granular

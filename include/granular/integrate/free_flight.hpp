@@ -18,8 +18,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 
+#include <granular/core/concepts.hpp>
 #include <granular/core/types.hpp>
 #include <granular/walls/flat_walls.hpp>
 #include <granular/walls/motion.hpp>
@@ -72,38 +72,19 @@ struct free_flight {
   }
 };
 
-/// Upper bounds of |z_w''| and |z_w'| of a wall motion: the curvature bound of the wall
-/// search. Only the motions known here; an unknown motion must bring its own overloads.
-/// The range [lo, hi] of a motion's displacement: a flight outside the envelope of a wall's
-/// positions cannot touch it (the first filter of the wall search).
-struct displacement_range {
-  real lo, hi;
-};
-inline displacement_range envelope(const static_motion&) { return {0, 0}; }
-inline displacement_range envelope(const sinusoidal_motion& m) {
-  return {m.offset - std::abs(m.amplitude), m.offset + std::abs(m.amplitude)};
+/// The flight bounds of a wall motion (FlightBoundedMotion: the motion's own members), as the
+/// wall search reads them.
+template <FlightBoundedMotion Motion>
+displacement_range envelope(const Motion& m) {
+  return m.envelope();
 }
-template <class Motion>
-displacement_range envelope(const Motion&) {
-  static_assert(!std::is_same_v<Motion, Motion>, "free_flight.hpp: no envelope(Motion) for this wall motion; add an overload");
-  return {0, 0};
+template <FlightBoundedMotion Motion>
+real max_acceleration(const Motion& m) {
+  return m.max_acceleration();
 }
-
-inline real max_acceleration(const static_motion&) { return 0; }
-inline real max_speed(const static_motion&) { return 0; }
-inline real max_acceleration(const sinusoidal_motion& m) { return std::abs(m.amplitude) * m.omega * m.omega; }
-inline real max_speed(const sinusoidal_motion& m) { return std::abs(m.amplitude * m.omega); }
-template <class Motion>
-real max_acceleration(const Motion&) {
-  static_assert(!std::is_same_v<Motion, Motion>,
-                "free_flight.hpp: no max_acceleration(Motion) bound for this wall motion; add an overload");
-  return 0;
-}
-template <class Motion>
-real max_speed(const Motion&) {
-  static_assert(!std::is_same_v<Motion, Motion>,
-                "free_flight.hpp: no max_speed(Motion) bound for this wall motion; add an overload");
-  return 0;
+template <FlightBoundedMotion Motion>
+real max_speed(const Motion& m) {
+  return m.max_speed();
 }
 
 namespace detail {
@@ -253,7 +234,7 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
 /// parabola against the margin of the whole window) are skipped. Each
 /// round advances at least one step; grazing flights (the gap nearly touches zero and
 /// recovers) take more rounds, far fewer than the steps they skip.
-template <class Motion, std::size_t N>
+template <FlightBoundedMotion Motion, std::size_t N>
 std::int64_t first_wall_contact_step(const free_flight& f, real radius, const flat_walls<Motion, N>& walls,
                                      std::size_t k, const vec3& g, real dt, real t_origin, std::int64_t n_now,
                                      std::int64_t n_horizon) {
@@ -349,5 +330,15 @@ inline std::int64_t first_skin_exit_step(const free_flight& f, const vec3& refer
     }
   }
 }
+
+/// A wall set whose first contact with a free flight can be predicted: no walls, or an overload
+/// first_wall_contact_step(flight, radius, walls, k, g, dt, t_origin, n_now, n_horizon) (found
+/// by argument-dependent lookup; the one above serves flat_walls of a FlightBoundedMotion) that
+/// keeps the contract of the predictors: never late.
+template <class W>
+concept FlightBoundedWalls = W::count == 0 || requires(const free_flight& f, const W& w, real r, std::size_t k, const vec3& g,
+                                                       real dt, real t0, std::int64_t n) {
+  { first_wall_contact_step(f, r, w, k, g, dt, t0, n, n) } -> std::same_as<std::int64_t>;
+};
 
 } // namespace granular

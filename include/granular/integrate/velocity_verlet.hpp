@@ -11,6 +11,8 @@
 namespace granular {
 
 struct velocity_verlet {
+  /// Under gravity alone it moves a sphere on the exact parabola (ExactFreeFlightStepper).
+  static constexpr bool exact_free_flight = true;
   /// Per sphere, first half of a step: v += h F/m (w += h T/I), then x += dt v.
   template <class View>
   static void begin_step(View& p, std::size_t i, real h, real dt) {
