@@ -12,6 +12,7 @@
 // bytes differ from run to run while the state they hold does not).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -139,4 +140,36 @@ TEST_CASE("state hash: a shaken state of the skip engine continued on the step e
   s.run(100000);
   CHECK(hex(state_hash(s)) == "d98832bf12b51e71"); // recorded at a627b16
   CHECK(hex(checkpoint_hash(s)) == "782a5c8a813cca62"); // recorded at a627b16
+}
+
+namespace {
+struct contact {
+  index_t i, j;
+  vec3 history;
+  bool operator==(const contact&) const = default;
+};
+template <class Sim>
+std::vector<contact> contacts(const Sim& s) {
+  std::vector<contact> c;
+  s.for_each_pair_contact([&](index_t i, index_t j, const vec3& h) { c.push_back({i, j, h}); });
+  std::sort(c.begin(), c.end(), [](const contact& a, const contact& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  return c;
+}
+} // namespace
+
+TEST_CASE("contacts: each engine shows the pairs touching now with their histories, the same across a change of engine",
+          "[engine]") {
+  auto skip = shaken(true);
+  for (int k = 0; k < 20000 && skip.pair_contacts() < 2; ++k) skip.run(1); // with live pair contacts
+  REQUIRE(skip.pair_contacts() >= 2);
+  const auto on_skip = contacts(skip);
+  CHECK(on_skip.size() == skip.pair_contacts());
+  const auto step = shaken_mixture::restored(skip, gas(), run_settings{});
+  CHECK(contacts(step) == on_skip); // the histories cross over bit for bit
+  bool some_history = false;
+  for (const auto& c : on_skip) some_history |= c.history != vec3::Zero();
+  CHECK(some_history);
+  auto again = shaken(false);
+  for (int k = 0; k < 20000 && again.pair_contacts() < 2; ++k) again.run(1);
+  CHECK(contacts(again).size() == again.pair_contacts());
 }

@@ -4,6 +4,7 @@
 // (tests/compile_fail/ checks this).
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include <vector>
@@ -183,5 +184,21 @@ concept Stepper = requires(V& v, std::size_t i, real h, real dt) {
 /// sum to v0 + n dt g and each drift is the exact Taylor step of a quadratic.
 template <class I>
 concept ExactFreeFlightStepper = requires { requires bool(I::exact_free_flight); };
+
+/// A stepping engine of a state St (simulation_state.hpp): it advances the state n steps
+/// (`run(state, n)`), shows its pair contacts (`for_each_contact(state, f)`: f(i, j, history)
+/// once for each pair touching at the last force evaluation, i < j), saves and loads what it
+/// keeps beyond the state, and tells the bytes it holds. The step engine and the skip engine
+/// (integrate/step_engine.hpp, integrate/skip_engine.hpp) are its models.
+template <class E, class St>
+concept SteppingEngine =
+    requires(E& e, const E& ce, St& st, const St& cst, std::int64_t n, binary_writer& w, binary_reader& r,
+             void (*f)(index_t, index_t, const typename St::history_type&)) {
+      e.run(st, n);
+      ce.for_each_contact(cst, f);
+      ce.save(w);
+      e.load(r);
+      { ce.memory_bytes() } -> std::convertible_to<std::size_t>;
+    };
 
 } // namespace granular

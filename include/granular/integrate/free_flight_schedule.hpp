@@ -32,7 +32,7 @@ struct wake_event {
   }
 };
 
-/// An awake sphere's clearance from its sleeping partners (free_flight_sequencer::pair_pass):
+/// An awake sphere's clearance from its sleeping partners (skip_engine::pair_pass):
 /// none of them can touch it while |x - position| + speed tau + |g| tau^2 / 2 < gap, tau the
 /// time since `step`. Not part of a checkpoint: it only saves checks that cannot find a contact.
 struct free_flight_clearance {

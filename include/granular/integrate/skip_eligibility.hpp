@@ -1,6 +1,6 @@
 #pragma once
 // Which scenes may skip free flight, decided from their policies at compile time. The skip
-// engine (integrate/free_flight_sequencer.hpp) lets a sphere that touches nothing sleep on its
+// engine (integrate/skip_engine.hpp) lets a sphere that touches nothing sleep on its
 // parabola and wakes it at its predicted first contact, so it exists for a scene only when
 //   - its stepper moves a free sphere on the exact parabola (ExactFreeFlightStepper),
 //   - its walls can predict a flight's first contact (FlightBoundedWalls: for flat_walls, a

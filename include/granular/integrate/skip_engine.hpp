@@ -1,0 +1,492 @@
+#pragma once
+// The skip engine: the step with free flight skipped (docs/free-flight.md), one thread. Every pass walks the
+// awake spheres only; a sleeper costs nothing until one of its events comes up. Per step:
+//   1. the events due: a predicted pair or wall contact wakes the sleeper (its state set from
+//      its flight as velocity Verlet would hold it); a predicted skin exit refreshes its row
+//      (neighbor/local_verlet_rows.hpp) and it sleeps on, its events predicted afresh;
+//   2. sphere pass over the awake spheres (the stepper's hooks, force reset); a sphere that
+//      moved skin/2 from its own reference refreshes its row after the pass. There is no
+//      global rebuild;
+//   3. pair pass over the rows of the awake spheres, each pair once, a sleeper's position
+//      taken from its flight; a sleeper found touching wakes at once and its row is checked
+//      in the same pass (a wake may cascade); two sleepers' contact is an event, not checked;
+//   4. wall pass over the awake spheres; the verdict of the sentinels;
+//   5. an awake sphere free of contact for two steps falls asleep unless a contact or its
+//      skin exit is predicted within a step; its wall, skin and sleeping-partner events are
+//      scheduled;
+//   6. with audit on, every sleeper is checked against its row, the walls and its skin, and
+//      every few hundred steps the rows against all pairs.
+// Valid only when a free sphere feels nothing but gravity and its flight is the exact parabola:
+// the scene must be a SkipEligibleScene (integrate/skip_eligibility.hpp). The engine owns the
+// schedule, the rows with the pair contacts, and its scratch; it changes places with the step
+// engine at a checkpoint by one conversion each way (begin, hand_over).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <granular/contact/interaction.hpp>
+#include <granular/contact/pair_pass.hpp>
+#include <granular/core/work_sharing.hpp>
+#include <granular/integrate/free_flight.hpp>
+#include <granular/integrate/free_flight_schedule.hpp>
+#include <granular/integrate/skip_eligibility.hpp>
+#include <granular/neighbor/local_verlet_rows.hpp>
+#include <granular/neighbor/neighbor_list.hpp>
+#include <granular/simulation_state.hpp>
+
+namespace granular {
+
+/// The awake spheres at every step, the sleepers at their events (see the top of this file),
+/// for a scene whose policies allow it.
+template <SkipEligibleScene Scene>
+class skip_engine {
+public:
+  using state_type = simulation_state<Scene>;
+  static constexpr std::size_t wall_count = state_type::wall_count;
+  using list_type = typename state_type::list_type;
+  using rows_type = local_verlet_rows<typename state_type::history_type>;
+  static constexpr std::int64_t horizon = 50000; ///< steps a contact prediction looks ahead
+  /// A sleeper's row is refreshed at least this often (its skin event is clipped here), so a
+  /// pair prediction that reaches beyond the next refresh needs not be repeated at this one.
+  static constexpr std::int64_t refresh_horizon = horizon / 2;
+  static constexpr std::uint64_t audit_rows_every = 256; ///< at least; more for large N
+  /// Up to this many spheres the audit also counts the touching pairs among all pairs at every
+  /// step (N^2/2 tests) and compares with the pairs the pair pass evaluated.
+  static constexpr std::size_t audit_every_pair_max = 1024;
+  static_assert(horizon + 2 < free_flight_schedule::wheel_size, "every event must fit on the schedule's wheel");
+
+  /// Whether the engine holds a state of these spheres (begin() or load() gave it one).
+  bool started(std::size_t spheres) const { return ff_.size() == spheres && spheres > 0; }
+
+  /// Advance `steps` steps, on one thread, from the state begin() or load() gave it.
+  void run(state_type& s, std::int64_t steps) {
+    reserve_slot();
+    for (std::int64_t k = 0; k < steps; ++k) {
+      const bool close = k > 0;
+      ff_.counters.events += ff_.fire_due(s.n + 1, [&](index_t i, wake_reason why) { due(s, i, why, close); });
+      sphere_pass(s, close);
+      if (!neighbor_phase(s)) break;
+      pair_pass(s);
+      auto& slot = slots_[0];
+      if constexpr (wall_count > 0)
+        slot.walls = s.wall_contacts.run_listed(s.p, s.wall_params, s.wall_contacts.state(s.walls, s.time()), s.wall_s,
+                                             s.n, ff_.awake_list());
+      if (!s.verdict(team<false>{}, slots_)) break;
+      sleep_phase(s);
+      if (s.s.audit_free_flight) audit(s);
+    }
+    if (!s.fault) finish(s);
+  }
+
+  /// The change of engine from the step engine (set-up, or a state of the step engine): everyone
+  /// awake, rows from the current (wrapped) positions, the histories of the touching pairs taken
+  /// over from the step engine's list.
+  void begin(state_type& s, const list_type& list) {
+    const std::size_t n = s.p.size();
+    ff_.resize(n);
+    s.wrap_positions();
+    rows_.build(s.p, s.boundary, list.search().skin);
+    const auto& l = list.pairs();
+    for (std::size_t i = 0; i < n; ++i)
+      for (index_t k = l.begin(i); k < l.end(i); ++k) {
+        if (!list.touching(k)) continue;
+        const auto id = rows_.find(static_cast<index_t>(i), l.partner[k]);
+        if (id < 0) throw std::logic_error("skip_engine: a touching pair is out of its rows' range");
+        rows_.history(static_cast<index_t>(id)) = list.histories()[k];
+        rows_.mark_touching(static_cast<index_t>(id));
+      }
+    reset_scratch(n);
+  }
+
+  /// The change of engine to the step engine, between run() calls, when every sleeper already
+  /// holds its exact state at this step: what the step engine lacks is the sleepers' free-flight
+  /// force and torque (a sleeper touches nothing), a list of the current positions, and the
+  /// contact histories, which this engine keeps in its rows. The engine is left empty.
+  void hand_over(state_type& s, list_type& list) {
+    const std::size_t n = s.p.size();
+    if (ff_.size() != n) throw invalid_parameter("checkpoint holds a free-flight state of " + std::to_string(ff_.size()) + " spheres for " + std::to_string(n));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!ff_.awake(i)) {
+        s.p.force[i] = s.p.mass[i] * s.s.gravity;
+        s.p.rotation.torque[i].setZero();
+      }
+    s.wrap_positions();
+    list.rebuild(team<false>{}, s.p, s.boundary);
+    const auto& l = list.pairs();
+    for (index_t k = 0; k < static_cast<index_t>(l.pairs()); ++k)
+      list.forget(k); // the list's own histories are those of the skip path's start
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& e : rows_.row(i)) {
+        if (!rows_.touching(e.pair) || e.partner < static_cast<index_t>(i)) continue; // each pair once, from its first sphere
+        index_t k = l.begin(i);
+        while (k < l.end(i) && l.partner[k] != e.partner) ++k;
+        if (k == l.end(i)) // cannot happen: the rows' skin is the list's
+          throw std::logic_error("skip_engine: a touching pair of the skip path is out of the list's range");
+        list.history(k) = rows_.history(e.pair);
+        list.mark_touching(k);
+      }
+    clear();
+  }
+
+  /// Forget the state: the next run needs begin() or load().
+  void clear() {
+    ff_ = free_flight_schedule{};
+    rows_ = rows_type{};
+  }
+
+  template <class Archive>
+  void save(Archive& a) const {
+    ff_.save(a);
+    rows_.save(a);
+  }
+  template <class Archive>
+  void load(Archive& a) {
+    ff_.load(a);
+    rows_.load(a);
+    reset_scratch(ff_.size());
+  }
+
+  /// Every pair touching at the last force evaluation, once, as f(i, j, history), i < j, in the
+  /// order of the rows (exact at the end of run(), when the sleepers hold their state).
+  template <class F>
+  void for_each_contact(const state_type& s, F&& f) const {
+    for (std::size_t i = 0; i < ff_.size(); ++i)
+      for (const auto& e : rows_.row(i))
+        if (e.partner > static_cast<index_t>(i) && s.touching(static_cast<index_t>(i), e.partner))
+          f(static_cast<index_t>(i), e.partner, rows_.history(e.pair));
+  }
+
+  const free_flight_counters& counters() const { return ff_.counters; }
+  /// Whether sphere i is asleep on its flight (false before the first run).
+  bool sleeping(std::size_t i) const { return ff_.size() > i && !ff_.awake(i); }
+  std::size_t spheres() const { return ff_.size(); }
+  std::size_t memory_bytes() const { return rows_.memory_bytes(); }
+
+private:
+  void reset_scratch(std::size_t n) {
+    touched_at_.assign(n, -1);
+    turn_.assign(n, -1);
+    clearance_.assign(n, {});
+  }
+  void reserve_slot() { slots_.resize(1); }
+
+  void due(state_type& s, index_t i, wake_reason why, bool close) {
+    if (why == wake_reason::skin) refresh_sleeper(s, i, close);
+    else wake(s, i, s.n, close);
+  }
+
+  /// The sleeper's state at step m as the fused loop holds it after the force reset: x_m and
+  /// the velocity before the closing half kick (v_m - h g), or v_m where that kick is done.
+  void wake(state_type& s, index_t i, std::int64_t m, bool before_closing_kick) {
+    const auto& f = ff_.flight(i);
+    const real t = s.s.t0 + static_cast<real>(m) * s.s.dt;
+    s.p.position[i] = f.position(t, s.s.gravity);
+    s.p.velocity[i] = f.velocity(t, s.s.gravity) - (before_closing_kick ? 0.5 * s.s.dt : 0.0) * s.s.gravity;
+    s.p.rotation.omega[i] = f.w0;
+    s.p.force[i] = s.p.mass[i] * s.s.gravity;
+    s.p.rotation.torque[i].setZero();
+    ff_.wake(i);
+    clearance_[i].valid = false;
+  }
+
+  /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
+  /// (wrapped, the flight moved with it), and its events are predicted from the new row.
+  void refresh_sleeper(state_type& s, index_t i, bool close) {
+    const real t = s.time();
+    const vec3 x = ff_.flight(i).position(t, s.s.gravity);
+    if (!x.allFinite()) return wake(s, i, s.n, close); // the awake path names the fault
+    vec3 w = x;
+    s.boundary.wrap(w);
+    ff_.shift(i, w - x);
+    const auto& f = ff_.flight(i);
+    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { clearance_[j].valid = false; });
+    ++ff_.counters.row_refreshes;
+    if (!schedule_sleeper(s, i, f)) wake(s, i, s.n, close);
+  }
+
+  /// Schedules sleeper i's skin exit, its wall contact when none is pending, and a contact
+  /// with each sleeping partner whose last prediction does not reach past the next refresh
+  /// (a new pair has none); false when one of them is due within a step.
+  bool schedule_sleeper(state_type& s, index_t i, const free_flight& f) {
+    const std::int64_t n = s.n, last = n + horizon;
+    const std::int64_t skin = skin_exit(s, i, f);
+    if (skin <= n + 1) return false;
+    ff_.schedule(skin, wake_reason::skin, i);
+    if (ff_.wall_due(i) == no_contact_step) {
+      const std::int64_t wall = wall_contact(s, i, f, last);
+      if (wall <= n + 1) return false;
+      if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
+      ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
+    }
+    for (const auto& [k, j] : rows_.row(i)) {
+      if (ff_.awake(j) || rows_.mark(k) > n + refresh_horizon) continue;
+      const auto e = pair_contact(s, i, f, j, last);
+      rows_.set_mark(k, std::min(e, last));
+      if (e < last) {
+        ff_.schedule(e, wake_reason::pair, i);
+        ff_.schedule(e, wake_reason::pair, j);
+      }
+    }
+    return true;
+  }
+
+  void sphere_pass(state_type& s, bool close) {
+    auto v = s.view();
+    const real h = 0.5 * s.s.dt, dt = s.s.dt;
+    const real g[3] = {s.s.gravity[0], s.s.gravity[1], s.s.gravity[2]};
+    const real half_skin = 0.5 * rows_.skin(), limit = half_skin * half_skin;
+    refresh_due_.clear();
+    const auto& awake = ff_.awake_list();
+    for (const index_t i : awake) {
+      state_type::advance(v, i, h, dt, g, close);
+      if (!(rows_.displacement2(i, s.p.position[i]) <= limit)) [[unlikely]] refresh_due_.push_back(i); // NaN too
+    }
+    ff_.counters.sphere_steps += s.p.size();
+    ff_.counters.awake_sphere_steps += awake.size();
+  }
+
+  /// The clock advances; the awake spheres that reached skin/2 refresh their rows (position
+  /// checked and wrapped first); all positions are checked now and then.
+  bool neighbor_phase(state_type& s) {
+    s.timer.lap(s.profile.integrate);
+    ++s.n;
+    for (const index_t i : refresh_due_) {
+      vec3& x = s.p.position[i];
+      if (!x.allFinite() || !s.p.velocity[i].allFinite()) {
+        s.fault = numeric_fault::not_finite(s.n, i, x);
+        return false;
+      }
+      s.boundary.wrap(x);
+      clearance_[i].valid = false;
+      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { clearance_[j].valid = false; });
+      ++ff_.counters.row_refreshes;
+    }
+    if (s.n % s.s.check_interval == 0) {
+      s.fault = s.finite_check();
+      if (s.fault) return false;
+    }
+    s.timer.lap(s.profile.neighbor);
+    return true;
+  }
+
+  /// The skin exit, or the refresh horizon when it comes first.
+  std::int64_t skin_exit(const state_type& s, index_t i, const free_flight& f) const {
+    const std::int64_t last = s.n + refresh_horizon;
+    return std::min(last, first_skin_exit_step(f, rows_.reference(i), 0.5 * rows_.skin(), s.s.gravity, s.s.dt,
+                                               s.s.t0, s.n, last));
+  }
+  std::int64_t pair_contact(const state_type& s, index_t i, const free_flight& f, index_t j, std::int64_t last) const {
+    return first_pair_contact_step(f, ff_.flight(j), s.p.radius[i] + s.p.radius[j], s.s.gravity, s.s.dt, s.s.t0,
+                                   s.n, last, s.boundary);
+  }
+  std::int64_t wall_contact(const state_type& s, index_t i, const free_flight& f, std::int64_t last) const {
+    std::int64_t first = last;
+    if constexpr (wall_count > 0)
+      for (std::size_t w = 0; w < wall_count; ++w)
+        first = std::min(first, first_wall_contact_step(f, s.p.radius[i], s.walls, w, s.s.gravity, s.s.dt, s.s.t0, s.n, last));
+    return first;
+  }
+
+  /// Position of sphere i at the current step: its own, or its flight's.
+  vec3 where(const state_type& s, std::size_t i) const {
+    return ff_.awake(i) ? s.p.position[i] : ff_.flight(i).position(s.time(), s.s.gravity);
+  }
+
+  /// Every pair with an awake sphere, once: at the turn of whichever of its awake spheres
+  /// comes first in the awake list (a sphere's turn is stamped with the step), which grows
+  /// when a touched sleeper wakes, so the woken row is checked too.
+  ///
+  /// An awake sphere's sleeping partners are skipped while its clearance holds: at the last
+  /// check of all of them, the smallest gap c and the largest speed V among them, and its own
+  /// position x_c; a sleeper moves at most V tau + |g| tau^2 / 2 in the time tau since (its
+  /// flight is a parabola), so while |x_i - x_c| + V tau + |g| tau^2 / 2 < c none can touch.
+  /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
+  /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
+  void pair_pass(state_type& s) {
+    using pass = granular::pair_pass<typename Scene::law>;
+    auto& rows = rows_;
+    const std::int64_t n = s.n;
+    const real t = s.time(), G = s.s.gravity.norm();
+    const vec3& g = s.s.gravity;
+    pair_tally tally;
+    const auto& awake = ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size(); ++a) {
+      const index_t i = awake[a];
+      turn_[i] = n;
+      const vec3 xi = s.p.position[i];
+      const real ri = s.p.radius[i];
+      auto& cl = clearance_[i];
+      bool clear = false;
+      if (cl.valid && s.s.free_flight_clearances) {
+        const real tau = static_cast<real>(n - cl.step) * s.s.dt;
+        clear = (xi - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap;
+      }
+      real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
+      for (const auto& [k, j] : rows.row(i)) {
+        if (turn_[j] == n) continue; // checked at j's turn
+        const bool sleeper = !ff_.awake(j);
+        if (sleeper && clear) continue;
+        vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
+        s.boundary.minimum_image(d);
+        const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+        if (r2 < rs * rs) [[unlikely]] {
+          if (sleeper) {
+            wake(s, j, n, true);
+            ++ff_.counters.wakes_by_contact;
+          }
+          if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
+          const index_t lo = std::min(i, j), hi = std::max(i, j);
+          const auto c = pass::evaluate(s.p, s.pair_params, rows, lo, hi, k, d, r2, s.s.dt);
+          pass::apply(s.p, c);
+          touched_at_[lo] = touched_at_[hi] = n;
+          ++tally.contacts;
+          tally.worst.add(c.i, c.j, c.c.delta, std::min(ri, s.p.radius[j]));
+        } else {
+          if (rows.touching(k)) [[unlikely]] rows.forget(k);
+          if (sleeper) {
+            gap = std::min(gap, std::sqrt(r2) - rs);
+            speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
+          }
+        }
+      }
+      if (!clear) // margin: 1e-9 of the contact distance against rounding
+        cl = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+    }
+    slots_[0].pairs = tally;
+    s.timer.lap(s.profile.pairs);
+  }
+
+  /// Walks the awake list; a sphere that falls asleep leaves its place to the last one, which
+  /// is visited next.
+  void sleep_phase(state_type& s) {
+    const auto& awake = ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size();) {
+      const index_t i = awake[a];
+      const bool contact = touched_at_[i] == s.n || (wall_count > 0 && s.wall_contacts.touching(i));
+      if (ff_.quiet_steps(i, contact) >= 2 && ff_.may_try(i, s.n) && try_sleep(s, i)) continue;
+      ++a;
+    }
+  }
+
+  /// Predicts sphere i's contacts and skin exit from its flight; it sleeps unless one is within
+  /// a step (then it tries again at that step). Returns whether it fell asleep.
+  bool try_sleep(state_type& s, index_t i) {
+    const vec3& g = s.s.gravity;
+    const free_flight f{s.p.position[i], s.p.velocity[i] + (0.5 * s.s.dt) * g, s.p.rotation.omega[i], s.time()};
+    const std::int64_t n = s.n, last = n + horizon;
+    const std::int64_t wall = wall_contact(s, i, f, last), skin = skin_exit(s, i, f);
+    std::int64_t first = std::min(wall, skin);
+    auto& pending = pending_;
+    pending.clear();
+    for (const auto& [k, j] : rows_.row(i)) {
+      if (ff_.awake(j)) continue;
+      const auto e = pair_contact(s, i, f, j, last);
+      first = std::min(first, e);
+      pending.emplace_back(k, std::min(e, last));
+    }
+    if (first <= n + 1) { // about to touch something: stays awake until then
+      ff_.retry_at(i, first);
+      return false;
+    }
+    ff_.sleep(i, f, wall < last ? wall : no_contact_step);
+    if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
+    ff_.schedule(skin, wake_reason::skin, i);
+    for (const auto& [k, e] : pending) {
+      rows_.set_mark(k, e);
+      if (e == last) continue;
+      ff_.schedule(e, wake_reason::pair, rows_.other(k, i));
+      ff_.schedule(e, wake_reason::pair, i);
+    }
+    for (const auto& [k, j] : rows_.row(i)) clearance_[j].valid = false; // a new flight near them
+    return true;
+  }
+
+  /// A sleeper may not touch anything (a missed contact) nor be beyond its skin (its refresh
+  /// came late). Every few hundred steps, the rows against all pairs (a pair in range of its
+  /// references that no row holds is a missed pair) and the awake spheres' skins. In scenes of
+  /// up to audit_every_pair_max spheres, at every step, the number of touching pairs among all
+  /// pairs must equal the number the pair pass evaluated: a touching pair of two awake spheres
+  /// left out of the pass (or one evaluated twice) is a missed contact too.
+  void audit(state_type& s) {
+    auto& c = ff_.counters;
+    ++c.audit_steps;
+    const real half_skin = 0.5 * rows_.skin();
+    const std::size_t n = s.p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ff_.awake(i)) continue;
+      const vec3 xi = where(s, i);
+      c.audit_late += (xi - rows_.reference(i)).norm() > half_skin;
+      bool touching = false;
+      if constexpr (wall_count > 0)
+        for (std::size_t w = 0; w < wall_count; ++w)
+          touching |= s.p.radius[i] > s.walls.side(w) * (xi.z() - s.walls.height(w, s.time()));
+      for (const auto& [k, j] : rows_.row(i)) {
+        vec3 d = xi - where(s, j);
+        s.boundary.minimum_image(d);
+        const real rs = s.p.radius[i] + s.p.radius[j];
+        touching |= d.squaredNorm() < rs * rs;
+      }
+      c.audit_missed += touching;
+    }
+    if (n <= audit_every_pair_max) {
+      auto& x = audit_positions_;
+      x.resize(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = where(s, i);
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+          vec3 d = x[i] - x[j];
+          s.boundary.minimum_image(d);
+          const real rs = s.p.radius[i] + s.p.radius[j];
+          touching += d.squaredNorm() < rs * rs;
+        }
+      c.audit_missed += touching != slots_[0].pairs.contacts;
+    }
+    // all pairs: about 16384 pair tests per step on average, at least every 256 steps
+    const std::uint64_t every = std::max<std::uint64_t>(audit_rows_every, n * (n - 1) / 2 / 16384);
+    if (c.audit_steps % every != 0) return;
+    const real skin = rows_.skin();
+    for (std::size_t i = 0; i < n; ++i) {
+      c.audit_late += (where(s, i) - rows_.reference(i)).norm() > half_skin;
+      for (std::size_t j = i + 1; j < n; ++j) {
+        vec3 d = rows_.reference(i) - rows_.reference(j);
+        s.boundary.minimum_image(d);
+        const real range = s.p.radius[i] + s.p.radius[j] + skin;
+        if (d.squaredNorm() < range * range) c.audit_missed += rows_.find(static_cast<index_t>(i), static_cast<index_t>(j)) < 0;
+      }
+    }
+  }
+
+  /// End of run(): the closing half kick of the awake spheres, every sleeper's state written out.
+  void finish(state_type& s) {
+    auto v = s.view();
+    const real h = 0.5 * s.s.dt;
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      if (ff_.awake(i)) {
+        state_type::integrator::end_step(v, i, h);
+      } else {
+        const auto& f = ff_.flight(i);
+        s.p.position[i] = f.position(s.time(), s.s.gravity);
+        s.p.velocity[i] = f.velocity(s.time(), s.s.gravity);
+      }
+    }
+    s.timer.lap(s.profile.integrate);
+  }
+
+  free_flight_schedule ff_; ///< sleep states and events
+  rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
+  // The step of each sphere's last contact and pair-pass turn, clearances, scratch.
+  std::vector<std::int64_t> touched_at_, turn_;
+  std::vector<free_flight_clearance> clearance_;
+  std::vector<index_t> refresh_due_;
+  std::vector<std::pair<index_t, std::int64_t>> pending_;
+  std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
+  thread_slots<step_slot> slots_;
+};
+
+} // namespace granular
