@@ -67,6 +67,7 @@ public:
   using list_type = neighbor_list<search_type, history_type>;
   using pair_pass_type = pair_pass<law>;
   using state_type = simulation_state<Scene>;
+  using forces_type = typename state_type::forces_type; ///< the scene's extra forces (std::tuple)
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
   /// Free flight can be skipped when the scene's policies allow it (integrate/skip_eligibility.hpp:
@@ -75,9 +76,10 @@ public:
   static constexpr bool can_skip_free_flight = SkipEligibleScene<Scene>;
 
   simulation(particles_type particles, pair_table<params_type> pair_params, std::vector<params_type> wall_params,
-             walls_type walls, boundary_type boundary, search_type search, run_settings settings)
+             walls_type walls, boundary_type boundary, search_type search, run_settings settings,
+             forces_type forces = {})
       : simulation(restore_from_checkpoint, std::move(particles), std::move(pair_params), std::move(wall_params),
-                   std::move(walls), std::move(boundary), std::move(search), settings) {
+                   std::move(walls), std::move(boundary), std::move(search), settings, std::move(forces)) {
     if (const numeric_fault f = st_.finite_check()) f.raise();
     st_.wrap_positions();
     if (st_.s.spatial_order_every > 0) step_.renumber(st_);
@@ -88,9 +90,9 @@ public:
   /// As above, but leave forces, lists and histories for load() to fill.
   simulation(restore_from_checkpoint_t, particles_type particles, pair_table<params_type> pair_params,
              std::vector<params_type> wall_params, walls_type walls, boundary_type boundary, search_type search,
-             run_settings settings)
+             run_settings settings, forces_type forces = {})
       : st_(std::move(particles), std::move(pair_params), std::move(wall_params), std::move(walls), std::move(boundary),
-            settings),
+            settings, std::move(forces)),
         step_(std::move(search)) {
     const run_settings& s = st_.s;
     if (s.skip_free_flight && !can_skip_free_flight)
@@ -151,6 +153,9 @@ public:
   const pair_list& pairs() const { return step_.list().pairs(); }
   const pair_table<params_type>& pair_parameters() const { return st_.pair_params; }
   const std::vector<params_type>& wall_parameters() const { return st_.wall_params; }
+  /// The scene's extra forces with their parameters (std::get<F>(sim.forces()).member = ...).
+  forces_type& forces() { return st_.forces; }
+  const forces_type& forces() const { return st_.forces; }
 
   /// Tangential histories: one per neighbour-list entry, and one per particle per wall.
   const std::vector<history_type>& pair_histories() const { return step_.list().histories(); }

@@ -8,9 +8,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <granular/contact/pair_pass.hpp>
+#include <granular/core/body_forces.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/errors.hpp>
 #include <granular/core/particles.hpp>
@@ -69,6 +71,8 @@ struct simulation_state {
   using list_type = neighbor_list<typename Scene::search, history_type>;
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
+  using forces_type = typename forces_of_t<Scene>::tuple_type;
+  static constexpr std::size_t force_count = forces_of_t<Scene>::count;
 
   particles_type p;
   pair_table<params_type> pair_params;
@@ -78,6 +82,7 @@ struct simulation_state {
   run_settings s;
   wall_settings wall_s;
   wall_pass<law, walls_type> wall_contacts; ///< the wall pass with its contacts (histories, touch flags)
+  [[no_unique_address]] forces_type forces; ///< the scene's extra forces, with their parameters
   std::int64_t n = 0;                       ///< the step
   std::size_t pair_touching = 0, wall_touching = 0; ///< contacts at the last force evaluation
   phase_timer timer;
@@ -88,9 +93,10 @@ struct simulation_state {
   std::size_t renumberings = 0;
 
   simulation_state(particles_type particles, pair_table<params_type> pairs, std::vector<params_type> wall_table,
-                   walls_type w, boundary_type b, run_settings settings)
+                   walls_type w, boundary_type b, run_settings settings, forces_type extra = {})
       : p(std::move(particles)), pair_params(std::move(pairs)), wall_params(std::move(wall_table)), walls(std::move(w)),
-        boundary(std::move(b)), s(settings), wall_s{s.dt, s.overlap_limit, s.wall_lever_full_radius}, timer(s.profile) {
+        boundary(std::move(b)), s(settings), wall_s{s.dt, s.overlap_limit, s.wall_lever_full_radius},
+        forces(std::move(extra)), timer(s.profile) {
     validate();
     wall_contacts.resize(p.size());
   }
@@ -131,6 +137,11 @@ struct simulation_state {
     if (close) integrator::end_step(v, i, h);
     integrator::begin_step(v, i, h, dt);
     reset_force(v, i, g);
+  }
+
+  /// The scene's extra forces on sphere i at time t, in the listed order (after the contacts).
+  void add_forces(std::size_t i, real t) {
+    if constexpr (force_count > 0) std::apply([&](const auto&... f) { (f.add(p, i, t), ...); }, forces);
   }
 
   /// Whether spheres i and j touch at the current positions: at the end of a run() call, the

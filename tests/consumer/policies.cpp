@@ -1,8 +1,8 @@
 // The other extensions of docs/architecture.md, checked against what they claim: a neighbour
 // search (the same list as verlet_list, so the same trajectory bit for bit, on 1 and 2
-// threads), a stepper (symplectic Euler's free fall), the body of a phase (Stokes drag: the
-// same forces, tally and fault on one thread and on a team), and the observer in a set, by
-// std::ref. Non-zero exit: a failure.
+// threads), a stepper (symplectic Euler's free fall), a listed force (Stokes drag: the terminal
+// velocity), the body of a phase (Stokes drag: the same forces, tally and fault on one thread
+// and on a team), and the observer in a set, by std::ref. Non-zero exit: a failure.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -15,7 +15,9 @@
 #include "brute_force_verlet.hpp"
 #include "contact_log.hpp"
 #include "stokes_drag.hpp"
+#include "stokes_drag_force.hpp"
 #include "symplectic_euler.hpp"
+#include "two_sine_motion.hpp"
 
 using namespace granular;
 
@@ -92,6 +94,43 @@ int main() {
   const real dt = euler.dt(), z = euler.particles().position[0].z(), vz = euler.particles().velocity[0].z();
   check(std::abs(vz + 9.8 * n * dt) < 1e-12 && std::abs(z - (0.01 - 9.8 * dt * dt * n * (n + 1) / 2)) < 1e-14,
         "symplectic_euler: free fall as the recursion says (not Verlet's z_0 - g t^2/2)");
+
+  // The listed force: a sphere falling through a fluid of mu_f = 0.1 Pa s reaches the terminal
+  // velocity m g / (6 pi mu_f R) after 40 relaxation times tau = m / (6 pi mu_f R).
+  using drag_scene = scene<hertz_mindlin, floor_t, periodic_xy, verlet_list, velocity_verlet, body_forces<stokes_drag_force>>;
+  static_assert(!simulation<drag_scene>::can_skip_free_flight);
+  {
+    const std::vector<material> mats{material{}, material{}};
+    periodic_xy box;
+    box.length = vec3(4.4e-3, 4e-3, 1);
+    simulation<drag_scene> fall(drop, material_pair_table<hertz_mindlin>(mats, convention::physical),
+                                material_wall_table<hertz_mindlin>(mats, material{}, convention::physical),
+                                floor_t{{wall_plane{0.0, +1}}, static_motion{}}, box, verlet_list(1e-4), run_settings{},
+                                {stokes_drag_force{0.1}});
+    const real tau = fall.particles().mass[0] / (6 * pi * 0.1 * 5e-4);
+    fall.run(static_cast<std::int64_t>(40 * tau / fall.dt()));
+    check(std::abs(fall.particles().velocity[0].z() / (-9.8 * tau) - 1) < 1e-9, "stokes_drag_force: the terminal velocity");
+  }
+
+  // The wall motion: two superposed sines under the heap, on the skip engine with the audit on
+  // (no sleeper ever touches the floor or a sphere unseen), and on the step engine.
+  {
+    using sines_scene = scene<hertz_mindlin, flat_walls<two_sine_motion, 1>, periodic_xy, verlet_list>;
+    static_assert(FlightBoundedMotion<two_sine_motion> && simulation<sines_scene>::can_skip_free_flight);
+    const std::vector<material> mats{material{}, material{}};
+    periodic_xy box;
+    box.length = vec3(4.4e-3, 4e-3, 1);
+    run_settings rs;
+    rs.skip_free_flight = rs.audit_free_flight = true;
+    const flat_walls<two_sine_motion, 1> floor{{wall_plane{0.0, +1}}, two_sine_motion{1e-4, 600, 3e-5, 1700}};
+    simulation<sines_scene> shaken(heap(), material_pair_table<hertz_mindlin>(mats, convention::physical),
+                                   material_wall_table<hertz_mindlin>(mats, material{}, convention::physical), floor, box,
+                                   verlet_list(1e-4), rs);
+    shaken.run(20000);
+    const auto& c = shaken.free_flight();
+    check(c.audit_steps == 20000 && c.audit_missed == 0 && c.audit_late == 0 && c.events > 0,
+          "two_sine_motion: the skip engine's audit finds no missed or late event");
+  }
 
   // The phase: Stokes drag on one thread and on a team of two; a NaN velocity is a fault.
   particle_store<false> serial;

@@ -5,8 +5,8 @@
 //   - its stepper moves a free sphere on the exact parabola (ExactFreeFlightStepper),
 //   - its walls can predict a flight's first contact (FlightBoundedWalls: for flat_walls, a
 //     motion with its flight bounds, FlightBoundedMotion),
-//   - its law acts only in contact (ContactOnlyForce) and keeps touch flags, which say when a
-//     contact ended (ContactEndsTracked: a law with friction),
+//   - its law and its extra forces act only in contact (ContactOnlyForce), and the law keeps
+//     touch flags, which say when a contact ended (ContactEndsTracked: a law with friction),
 //   - its search has a skin and tracks the displacements (SkinSearch: verlet_list).
 // A scene that fails any of them runs on the step engine; asking it to skip is refused with a
 // message that names the policy (skip_refusal).
@@ -14,6 +14,7 @@
 #include <string>
 #include <type_traits>
 
+#include <granular/core/body_forces.hpp>
 #include <granular/core/concepts.hpp>
 #include <granular/core/type_name.hpp>
 #include <granular/core/types.hpp>
@@ -36,7 +37,8 @@ concept SkinSearch = bool(S::tracks_displacement) && requires(const S& s) {
 /// A scene whose free flights may be skipped (see the top of this file).
 template <class Scene>
 concept SkipEligibleScene = ExactFreeFlightStepper<typename Scene::integrator> && FlightBoundedWalls<typename Scene::walls> &&
-                            ContactOnlyForce<typename Scene::law> && ContactEndsTracked<typename Scene::law> &&
+                            ContactOnlyForce<typename Scene::law> && forces_of_t<Scene>::contact_only &&
+                            ContactEndsTracked<typename Scene::law> &&
                             SkinSearch<typename Scene::search>;
 
 namespace detail {
@@ -78,6 +80,10 @@ std::string skip_refusal() {
     return detail::walls_refusal<typename Scene::walls>();
   else if constexpr (!ContactOnlyForce<L>)
     return "its law " + std::string(type_name<L>()) +
+           " acts beyond contact or on a free sphere (ContactOnlyForce: a force that acts only in contact)";
+  else if constexpr (!forces_of_t<Scene>::contact_only)
+    return "its force " +
+           std::string(type_name<typename detail::first_free_motion_force_of<forces_of_t<Scene>>::type>()) +
            " acts beyond contact or on a free sphere (ContactOnlyForce: a force that acts only in contact)";
   else if constexpr (!ContactEndsTracked<L>)
     return "its law " + std::string(type_name<L>()) +

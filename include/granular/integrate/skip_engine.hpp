@@ -76,6 +76,10 @@ public:
       if constexpr (wall_count > 0)
         slot.walls = s.wall_contacts.run_listed(s.p, s.wall_params, s.wall_contacts.state(s.walls, s.time()), s.wall_s,
                                              s.n, ff_.awake_list());
+      if constexpr (state_type::force_count > 0) { // contact-only forces: the awake spheres
+        const real t = s.time();
+        for (const index_t i : ff_.awake_list()) s.add_forces(i, t);
+      }
       if (!s.verdict(team<false>{}, slots_)) break;
       sleep_phase(s);
       if (s.s.audit_free_flight) audit(s);

@@ -155,8 +155,9 @@ private:
     }
   }
 
-  /// Phases 3 and 4: pair forces, then wall forces (LAMMPS's order); each thread's tallies go
-  /// to its slot. No barrier between them: each thread adds only to the spheres it owns.
+  /// Phases 3 and 4: pair forces, then wall forces (LAMMPS's order), then the scene's extra
+  /// forces; each thread's tallies go to its slot. No barrier between them: each thread adds
+  /// only to the spheres it owns.
   template <class Team>
   void force_passes(Team tm, state_type& st) {
     step_slot& slot = slots_[static_cast<std::size_t>(tm.rank())];
@@ -164,6 +165,10 @@ private:
     tm.master([&] { st.timer.lap(st.profile.pairs); });
     if constexpr (wall_count > 0)
       slot.walls = st.wall_contacts.run(tm, st.p, st.wall_params, st.wall_contacts.state(st.walls, st.time()), st.wall_s, st.n);
+    if constexpr (state_type::force_count > 0) {
+      const real t = st.time();
+      tm.for_owned_nowait(st.p.size(), [&](std::size_t i) { st.add_forces(i, t); });
+    }
     tm.barrier();
   }
 
