@@ -40,6 +40,12 @@ namespace granular {
 struct restore_from_checkpoint_t {};
 inline constexpr restore_from_checkpoint_t restore_from_checkpoint{};
 
+/// Constructor tag: the skip engine, chosen by type. The constructor exists only for a
+/// SkipEligibleScene (elsewhere the call does not compile, naming the policy's concept) and
+/// sets run_settings::skip_free_flight.
+struct with_skip_engine_t {};
+inline constexpr with_skip_engine_t with_skip_engine{};
+
 namespace detail {
 /// The skip engine of a scene that may skip, else nothing.
 struct no_skip_engine {};
@@ -86,6 +92,14 @@ public:
     step_.rebuild(st_);
     compute_forces();
   }
+
+  /// As above, on the skip engine, chosen by type.
+  simulation(with_skip_engine_t, particles_type particles, pair_table<params_type> pair_params,
+             std::vector<params_type> wall_params, walls_type walls, boundary_type boundary, search_type search,
+             run_settings settings, forces_type forces = {})
+    requires SkipEligibleScene<Scene>
+      : simulation(std::move(particles), std::move(pair_params), std::move(wall_params), std::move(walls),
+                   std::move(boundary), std::move(search), skipping(settings), std::move(forces)) {}
 
   /// As above, but leave forces, lists and histories for load() to fill.
   simulation(restore_from_checkpoint_t, particles_type particles, pair_table<params_type> pair_params,
@@ -248,6 +262,11 @@ public:
   }
 
 private:
+  static run_settings skipping(run_settings s) {
+    s.skip_free_flight = true;
+    return s;
+  }
+
   /// Forces of the current state from scratch (set-up), with the step engine's own passes.
   void compute_forces() {
     const real g[3] = {st_.s.gravity[0], st_.s.gravity[1], st_.s.gravity[2]};

@@ -150,3 +150,24 @@ TEST_CASE("eligibility: a user stepper asked to skip is refused by name", "[free
   CHECK_THROWS_WITH((mixture<sinusoidal_motion, semi_implicit_euler>(sinusoidal_motion::paper(0.31e-3, 890), true)),
                     Catch::Contains("semi_implicit_euler") && Catch::Contains("ExactFreeFlightStepper"));
 }
+
+TEST_CASE("eligibility: the skip engine chosen by type is the skip engine chosen by the settings", "[free_flight][eligibility]") {
+  run_settings rs;
+  rs.dt = 4e-7;
+  rs.wall_lever_full_radius = true; // skip_free_flight left false: the tag sets it
+  periodic_xy box;
+  box.length = vec3(shaken_mixture::L, shaken_mixture::L, 0);
+  const std::vector<material> mats{material{}, material{}};
+  simulation<slab_scene<bounded_two_sines>> by_type(
+      with_skip_engine, shaken_mixture::gas(3, 130, 5), material_pair_table<hertz_mindlin>(mats, convention::lammps_2021),
+      material_wall_table<hertz_mindlin>(mats, material{}, convention::lammps_2021), make_slab(shaken_mixture::H, drive), box,
+      verlet_list(2e-4), rs);
+  auto by_settings = mixture(drive, true);
+  CHECK(by_type.settings().skip_free_flight);
+  by_type.run(10000);
+  by_settings.run(10000);
+  CHECK(by_type.free_flight().events == by_settings.free_flight().events);
+  CHECK(by_type.free_flight().events > 0);
+  for (std::size_t i = 0; i < by_type.particles().size(); ++i)
+    CHECK(by_type.particles().position[i] == by_settings.particles().position[i]);
+}
