@@ -3,25 +3,25 @@ another (the random start) at the same state point (docs/reproduction.md, findin
 import math
 import os
 
+import numpy as np
+import pandas as pd
+
 from .stats import mean_err
-from .windows import merged_runs, rows_inside, state_of, whole_windows, write_rows
+from .windows import in_span, merged_runs, whole_windows, window_widths, write_rows
 
 
-def blocks(rows, width, key, t_from=None, t_to=None):
+def blocks(run, width, key, t_from=None, t_to=None):
     """(t0, t1, mean of key) over the successive blocks [k B, (k + 1) B) of width B whose windows
     are all banked with a finite value (inside [t_from, t_to] where given), in time order."""
-    by_block = {}
-    for r in rows_inside(rows, t_from, t_to):
-        t0, t1 = float(r["t0"]), float(r["t1"])
-        k = math.floor(t0 / width + 1e-9)
-        value = float(r[key]) if r.get(key) not in (None, "") else math.nan
-        if t1 <= (k + 1) * width + 1e-9 and math.isfinite(value):
-            by_block.setdefault(k, []).append((t1 - t0, value))
-    out = []
-    for k, v in sorted(by_block.items()):
-        if abs(sum(w for w, _ in v) - width) < 1e-6:  # whole blocks only
-            out.append((k * width, (k + 1) * width, sum(w * x for w, x in v) / width))
-    return out
+    w = run[in_span(run, t_from, t_to)]
+    k = np.floor(w["t0"] / width + 1e-9)
+    w = w[(w["t1"] <= (k + 1) * width + 1e-9) & np.isfinite(w[key])]
+    span = w["t1"] - w["t0"]
+    # Python's sum over each block in time order, as the table has always been summed
+    per_block = pd.DataFrame({"k": k[w.index], "span": span, "weighted": span * w[key]}).groupby("k", sort=True)
+    sums = per_block.agg(lambda v: sum(v))
+    whole = sums[(sums["span"] - width).abs() < 1e-6]  # whole blocks only
+    return [(k * width, (k + 1) * width, x / width) for k, x in zip(whole.index.astype(int), whole["weighted"])]
 
 
 def met_from(test_blocks, lo, hi):
@@ -42,17 +42,18 @@ def met_from(test_blocks, lo, hi):
 def runs_by_state(store, series_list):
     """{(phi_l, phi_s): {label: windows}} of every run of the series (merged_runs: a run banked in
     several series counts once), grouped by the state columns of its rows."""
-    out = {}
-    for point, names, windows in merged_runs(store, series_list, "compared")[0]:
-        phi_l, phi_s, _ = state_of(windows[0], point)
-        out.setdefault((phi_l, phi_s), {})[f"{'+'.join(names)}/{point}"] = windows
-    return out
+    runs = merged_runs(store, series_list, "compared")[0]
+    if runs.empty:
+        return {}
+    runs = runs.assign(label=runs["names"].map("+".join) + "/" + runs["point"])
+    return {state: dict(tuple(of_state.groupby("label", sort=True)))
+            for state, of_state in runs.groupby(["phi_large", "phi_small"], sort=True)}
 
 
 def check_block(width, runs):
     """A block must be a whole number of every run's windows."""
     for run, r in runs.items():
-        for w in {round(float(x["t1"]) - float(x["t0"]), 9) for x in r}:
+        for w in window_widths(r):
             if abs(width / w - round(width / w)) > 1e-6:
                 raise SystemExit(f"granular.study: --block {width:g} s is not a whole number of {run}'s {w:g} s windows")
 

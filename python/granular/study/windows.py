@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from . import reproduction as rp
-from .stats import exact_mean, seed_stats
+from .stats import exact_mean, seed_stats, to_float
 
 COLUMNS = ["point", "t0", "t1", "frames", "psi6", "psi6_local", "psi6_null_p95", "S_max", "g_contact", "g_outer",
            "R_outer", "ll_contacts", "T_h_large", "T_z_large", "T_h_small", "contacts_per_particle",
@@ -136,47 +136,97 @@ def state_of(row, where):
     return float(row["phi_large"]), float(row["phi_small"]), int(float(row["seed"]))
 
 
+def window_frame(path):
+    """The banked windows at path (a windows.csv) as a DataFrame, read once: `point` a string, every other
+    column a float parsed by Python's float (stats.to_float: pandas' own parser may change the last
+    bit), an empty cell or a column of COLUMNS that the file lacks NaN. No file: an empty frame of COLUMNS."""
+    if not os.path.exists(path):
+        return pd.DataFrame({c: pd.Series(dtype=str if c == "point" else float) for c in COLUMNS})
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    frame = frame.reindex(columns=list(dict.fromkeys([*frame.columns, *COLUMNS])), fill_value="")  # absent: NaN
+    for c in frame.columns.drop("point"):
+        frame[c] = frame[c].map(to_float).astype(float)
+    return frame
+
+
+def check_states(frame, where):
+    """A window frame whose rows lack their state point or seed (banked before the state columns
+    were written) stops the command, naming the file and the run."""
+    bad = frame[frame[list(STATE_COLUMNS)].isna().any(axis=1)]
+    if len(bad):
+        row = bad.iloc[0]
+        missing = [c for c in STATE_COLUMNS if math.isnan(row[c])]
+        raise SystemExit(f"granular.study: {where}: the rows of {row['point']} have no {', '.join(missing)} "
+                         f"(columns {', '.join(STATE_COLUMNS)}: the run's state point and seed, from its config.json)")
+
+
+def in_span(frame, t_from=None, t_to=None):
+    """The mask of the window rows that lie wholly inside [t_from, t_to] (an end given as None is open)."""
+    lo = -math.inf if t_from is None else t_from - 1e-9
+    hi = math.inf if t_to is None else t_to + 1e-9
+    return (frame["t0"] >= lo) & (frame["t1"] <= hi)
+
+
+def window_widths(frame):
+    return set((frame["t1"] - frame["t0"]).map(lambda w: round(w, 9)))
+
+
+def series_windows(store, series_list):
+    """The windows of every series (each named once) in one frame, with its `series` and the
+    window's start rounded to 1e-6 s (`t0_key`: the window's name within a run); a window banked
+    twice in one series counts once (the last row)."""
+    frames = []
+    for series in dict.fromkeys(series_list):  # a series named twice counts once
+        path = os.path.join(store, series, "windows.csv")
+        frame = window_frame(path)
+        check_states(frame, path)
+        frames.append(frame.assign(series=series, t0_key=frame["t0"].map(lambda t: round(t, 6))))
+    return pd.concat(frames, ignore_index=True).drop_duplicates(["point", "series", "t0_key"], keep="last")
+
+
 def merged_runs(store, series_list, verb):
-    """[(point, the series holding it, its windows)] of every run of the series, and the set of
+    """(frame, widths): every window of every run of the series, one row per window, with `names`
+    (the series holding the run, in the order given), sorted by run and time; and the set of
     window widths of every banked row. A point banked in several series (long adopt: a run
     continued in another series) is one run when the series share windows of it and agree on
     them: each window counts once. The same name without a shared window, or with windows that
     differ, is two runs: refused (not `verb`)."""
-    widths, held = set(), {}
-    for series in dict.fromkeys(series_list):  # a series named twice counts once
-        path = os.path.join(store, series, "windows.csv")
-        for r in read_windows(path):
-            state_of(r, path)
-            widths.add(round(float(r["t1"]) - float(r["t0"]), 9))
-            held.setdefault(r["point"], {}).setdefault(series, {})[round(float(r["t0"]), 6)] = r
-    out = []
-    for point, by_series in sorted(held.items()):
-        names = list(by_series)
-        windows = dict(by_series[names[0]])
-        for other in names[1:]:
-            shared = set(windows) & set(by_series[other])
-            if not shared or any(windows[t]["psi6"] != by_series[other][t]["psi6"] for t in shared):
-                raise SystemExit(f"granular.study: {names[0]}/{point} and {other}/{point} are two runs under one name "
-                                 f"({'no window in common' if not shared else 'their windows differ'}): not {verb}; "
+    held = series_windows(store, series_list)
+    names = held.groupby("point", sort=False)["series"].agg(lambda s: tuple(dict.fromkeys(s)))
+    for point, by in names.items():
+        run = held[held["point"] == point]
+        first = run[run["series"] == by[0]].set_index("t0_key")["psi6"]
+        for other in by[1:]:
+            theirs = run[run["series"] == other].set_index("t0_key")["psi6"]
+            shared = first.index.intersection(theirs.index)
+            if shared.empty or not first[shared].equals(theirs[shared]):
+                raise SystemExit(f"granular.study: {by[0]}/{point} and {other}/{point} are two runs under one name "
+                                 f"({'no window in common' if shared.empty else 'their windows differ'}): not {verb}; "
                                  f"name them apart or leave one series out")
-            windows.update(by_series[other])
-        out.append((point, names, list(windows.values())))
-    return out, widths
+    merged = held.drop_duplicates(["point", "t0_key"], keep="last").sort_values(["point", "t0"], kind="stable")
+    merged = merged.assign(names=merged["point"].map(names)).drop(columns="t0_key").reset_index(drop=True)
+    return merged, window_widths(held)
 
 
 def seed_means(runs, t_from, t_to, need):
     """One row per run (its state point, seed, series and the mean of each of STATE_KEYS over its
     windows inside [t_from, t_to]) of the runs with all `need` windows there; names the others."""
-    rows = []
-    for point, names, windows in sorted(runs, key=lambda r: (state_of(r[2][0], r[0])[:2], r[0])):
-        inside = rows_inside(windows, t_from, t_to)
-        if len(inside) < need:
-            print(f"{'+'.join(sorted(names))}/{point}: {len(inside)} of {need} windows in {t_from:g}-{t_to:g} s; left out")
-            continue
-        phi_l, phi_s, seed = state_of(windows[0], point)
-        rows.append({"phi_l": phi_l, "phi_s": phi_s, "seed": seed, "series": " ".join(sorted(names)),
-                     **{k: exact_mean(r.get(k) for r in inside) for k in STATE_KEYS}})
-    return pd.DataFrame(rows)
+    per_run = runs.groupby("point", sort=False)
+    first = per_run.first()
+    order = first.sort_values(["phi_large", "phi_small"], kind="stable").index  # point order within a state
+    inside = runs[in_span(runs, t_from, t_to)].groupby("point")
+    counts = inside.size().reindex(order, fill_value=0)
+    for point in order[counts < need]:
+        print(f"{'+'.join(sorted(first.at[point, 'names']))}/{point}: {counts[point]} of {need} windows in "
+              f"{t_from:g}-{t_to:g} s; left out")
+    kept = order[counts >= need]
+    if kept.empty:
+        return pd.DataFrame()
+    means = inside[list(STATE_KEYS)].agg(exact_mean).loc[kept]
+    head = pd.DataFrame({"phi_l": first.loc[kept, "phi_large"], "phi_s": first.loc[kept, "phi_small"],
+                         "seed": first.loc[kept, "seed"].astype(int),
+                         "series": first.loc[kept, "names"].map(lambda n: " ".join(sorted(n)))})
+    return head.join(means).reset_index(drop=True)
 
 
 def pool_states(store, series_list, t_from, t_to):
@@ -189,7 +239,7 @@ def pool_states(store, series_list, t_from, t_to):
     if len(widths) > 1:
         raise SystemExit(f"granular.study: the windows of {', '.join(series_list)} have different widths "
                          f"({', '.join(f'{w:g}' for w in sorted(widths))} s): not pooled")
-    if not runs:
+    if runs.empty:
         raise SystemExit(f"granular.study: no banked windows of {', '.join(series_list)}")
     (width,) = widths
     per_seed = seed_means(runs, t_from, t_to, len(whole_windows(t_from, t_to, width)))

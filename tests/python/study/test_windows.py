@@ -1,5 +1,10 @@
-"""split_windows: the frames of a dump go to their time windows whole, ITEM: TIME included."""
-from granular.study.windows import split_windows
+"""split_windows: the frames of a dump go to their time windows whole, ITEM: TIME included; window_frame
+reads a windows.csv as Python parses each number."""
+import pandas as pd
+import pytest
+from conftest import constant_run, write_windows
+
+from granular.study.windows import check_states, split_windows, window_frame
 
 
 def _frame(step, time=None):
@@ -28,3 +33,26 @@ def test_frames_without_time_as_before(tmp_path):
     frames, text, _ = _split(tmp_path, with_time=False)
     assert text[(0.0, 1.0)] == frames[0] + frames[1]
     assert text[(1.0, 2.0)] == frames[2] + frames[3]
+
+
+def test_window_frame_parses_as_python_float(tmp_path):
+    """Each cell is the float Python parses from its text, bit for bit: pandas' own C parser gives
+    0.00651592972722763 one last bit off."""
+    text = ["0.00651592972722763", "0.06958328667684435", "0.007215400323407826"]
+    path = write_windows(str(tmp_path), "s", {"p": constant_run(0.2, 0.8, 3, 0, 3)})
+    rows = open(path).read().splitlines()
+    header = rows[0].split(",")
+    at = header.index("psi6")
+    rows[1:] = [",".join(text[i] if j == at else c for j, c in enumerate(r.split(","))) for i, r in enumerate(rows[1:])]
+    open(path, "w").write("\n".join(rows) + "\n")
+    frame = window_frame(path)
+    assert list(frame["psi6"]) == [float(t) for t in text]
+    assert list(pd.read_csv(path)["psi6"]) != [float(t) for t in text]  # why the reader does not use it
+    assert frame["seed"].tolist() == [3.0] * 3 and frame["phi_large"].dtype == float
+    assert frame["T_h_large"].isna().all()  # a column the file lacks: NaN
+
+
+def test_window_frame_refuses_rows_without_state(tmp_path):
+    path = write_windows(str(tmp_path), "s", {"p": constant_run("", 0.8, 1, 0, 2)})
+    with pytest.raises(SystemExit, match="the rows of p have no phi_large"):
+        check_states(window_frame(path), path)
