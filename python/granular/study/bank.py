@@ -18,11 +18,13 @@ levelled off (the change from the fourth to the fifth fifth within its seed erro
 in the middle of a window loses that window: let runs end on a whole window.
 """
 import json
+import math
 import os
 import statistics
 import sys
 import tarfile
 
+import pandas as pd
 import yaml
 
 from . import reproduction as rp
@@ -30,8 +32,8 @@ from . import series as state_points
 from .runs import checkpoint_step, fixed_options, header_step, load_json, newest_summary, run_cost, run_options, \
     run_point, run_state
 from .stats import mean_err
-from .windows import COLUMNS, COST_COLUMNS, read_costs, read_windows, split_windows, state_of, whole_windows, \
-    write_rows, write_windows
+from .windows import COLUMNS, COST_COLUMNS, check_states, read_costs, read_windows, split_windows, \
+    whole_windows, window_frame, write_rows, write_windows
 
 # what a bank holds of a run: what a continuation needs (data/README.md); no summary, so that a
 # restored run is one the workflow continues, not one it takes as done
@@ -264,27 +266,28 @@ def restore(args):
     return 0
 
 
-def fifths(rows, parts=5):
-    """Per point: its banked span and the mean Psi6 over the windows wholly inside the fourth and
-    the fifth fifth of it (None when a fifth holds no window)."""
+def fifths(frame, parts=5):
+    """Per point (a frame indexed by point, sorted): its banked span, its windows and the mean Psi6
+    over the windows wholly inside the fourth and the fifth fifth of it (NaN when a fifth holds
+    none), and its state point (phi_l, phi_s)."""
     out = {}
-    for point in sorted({r["point"] for r in rows}):
-        w = sorted((float(r["t0"]), float(r["t1"]), float(r["psi6"])) for r in rows if r["point"] == point)
-        t_first, t_last = w[0][0], w[-1][1]
+    for point, w in frame.sort_values(["t0", "t1", "psi6"]).groupby("point", sort=True):
+        t_first, t_last = float(w["t0"].iloc[0]), float(w["t1"].iloc[-1])
         span = (t_last - t_first) / parts
 
         def part(k):
             lo, hi = t_first + k * span, t_first + (k + 1) * span
-            v = [p for t0, t1, p in w if lo - 1e-9 <= t0 and t1 <= hi + 1e-9]
-            return statistics.fmean(v) if v else None
-        out[point] = {"from": t_first, "to": t_last, "windows": len(w), "fourth": part(parts - 2), "fifth": part(parts - 1)}
-    return out
+            v = w.loc[(lo - 1e-9 <= w["t0"]) & (w["t1"] <= hi + 1e-9), "psi6"]
+            return statistics.fmean(v) if len(v) else math.nan
+        out[point] = {"from": t_first, "to": t_last, "windows": len(w), "fourth": part(parts - 2),
+                      "fifth": part(parts - 1), "phi_l": w["phi_large"].iloc[0], "phi_s": w["phi_small"].iloc[0]}
+    return pd.DataFrame.from_dict(out, orient="index")
 
 
 def banked_windows(args):
-    """The banked windows of the series (saying so when there are none)."""
-    rows = read_windows(os.path.join(args.store, args.series, "windows.csv"))
-    if not rows:
+    """The banked windows of the series as a frame (windows.window_frame; saying so when there are none)."""
+    rows = window_frame(os.path.join(args.store, args.series, "windows.csv"))
+    if rows.empty:
         print(f"no banked windows for {args.series}")
     return rows
 
@@ -294,38 +297,33 @@ def status_points(per):
     from the 4th to the 5th fifth, seed by seed over the same span, within its seed error."""
     print("\nstate points, seeds pooled: Psi6 has levelled off when the change from the 4th to the 5th fifth,")
     print("taken seed by seed over the same span, is within its seed error")
-    groups = {}
-    for v in per.values():
-        groups.setdefault(v["state"], []).append(v)
-    for (phi_l, phi_s), vs in sorted(groups.items()):
+    for (phi_l, phi_s), vs in per.groupby(["phi_l", "phi_s"], sort=True):
         g = f"({phi_l:g}, {phi_s:g})"
-        spans = {(v["from"], v["to"]) for v in vs}
+        spans = set(zip(vs["from"], vs["to"]))
         if len(spans) > 1:
             print(f"{g:28s} seeds banked over different spans ({', '.join(f'{a:g}-{b:g}' for a, b in sorted(spans))}): not compared")
-        elif any(v["fourth"] is None or v["fifth"] is None for v in vs):
+        elif vs[["fourth", "fifth"]].isna().any(axis=None):
             print(f"{g:28s} not enough windows")
         elif len(vs) < 2:
             print(f"{g:28s} 1 seed: no seed error")
         else:
-            m, e, _ = mean_err(v["fifth"] - v["fourth"] for v in vs)
-            a, ea, _ = mean_err(v["fifth"] for v in vs)
-            print(f"{g:28s} {len(vs)} seeds, {vs[0]['from']:g}-{vs[0]['to']:g} s: Psi6 in the last fifth {a:.3f} +- {ea:.3f}; "
+            m, e, _ = mean_err(vs["fifth"] - vs["fourth"])
+            a, ea, _ = mean_err(vs["fifth"])
+            print(f"{g:28s} {len(vs)} seeds, {vs['from'].iloc[0]:g}-{vs['to'].iloc[0]:g} s: Psi6 in the last fifth {a:.3f} +- {ea:.3f}; "
                   f"change from the 4th {m:+.3f} +- {e:.3f}: {'levelled off' if abs(m) <= e else 'still moving'}")
 
 
 def status(args):
     rows = banked_windows(args)
-    if not rows:
+    if rows.empty:
         return 0
-    where = os.path.join(args.store, args.series, "windows.csv")
+    check_states(rows, os.path.join(args.store, args.series, "windows.csv"))
     per = fifths(rows)
-    for point, v in per.items():
-        v["state"] = state_of(next(r for r in rows if r["point"] == point), where)[:2]
     costs = read_costs(os.path.join(args.store, args.series))
-    fmt = lambda v, w=15: f"{v:{w}.3f}" if v is not None else f"{'-':>{w}s}"
+    fmt = lambda v, w=15: f"{v:{w}.3f}" if v is not None and not math.isnan(v) else f"{'-':>{w}s}"
     print(f"{'point':28s} {'banked [s]':>12s} {'windows':>7s} {'Psi6 4th fifth':>15s} {'Psi6 5th fifth':>15s} {'core-h':>7s}")
     spent = []
-    for point, v in per.items():
+    for point, v in per.to_dict("index").items():
         cost = banked_cost(os.path.join(args.banks, args.series), point, costs)
         spent.append(cost)
         print(f"{point:28s} {v['from']:5g}-{v['to']:<6g} {v['windows']:7d} {fmt(v['fourth'])} {fmt(v['fifth'])} {fmt(cost, 7)}")

@@ -11,7 +11,7 @@ import pandas as pd
 from .bank import banked_windows
 from .dumps import curve_stats, curves_on_one_grid, rdf_curves
 from .stats import seed_stats
-from .windows import STATE_KEYS, pool_states, read_windows, rows_inside, state_of, write_rows
+from .windows import STATE_KEYS, check_states, in_span, pool_states, window_frame, write_rows
 
 PLOT_ROWS = (("psi6", "Psi6 (dashed: patch null p95)"), ("g_contact", "contact peak of g(R)"),
              ("ll_contacts", "large-large contacts per large sphere"))
@@ -23,31 +23,22 @@ def seed_band(seeds, key):
     the windows that every seed has; an empty band for fewer than two seeds."""
     if len(seeds) < 2:
         return [], [], []
-    frame = pd.DataFrame([{"t0": float(r["t0"]), "t1": float(r["t1"]), key: r[key]} for rs in seeds.values() for r in rs])
-    band = seed_stats(frame, ["t0", "t1"], [key])
+    band = seed_stats(pd.concat([rs[["t0", "t1", key]] for rs in seeds.values()]), ["t0", "t1"], [key])
     band = band[band[key + "_n"] == len(seeds)]
     return list(0.5 * (band["t0"] + band["t1"])), list(band[key]), list(band[key + "_err"])
 
 
-def by_state_point(rows, where):
+def by_state_point(frame, where):
     """Windows grouped by state point (phi_large, phi_small of each row), then by run: {state: {run:
-    (seed, rows in time order)}}."""
-    groups = {}
-    for r in rows:
-        phi_l, phi_s, seed = state_of(r, where)
-        groups.setdefault((phi_l, phi_s), {}).setdefault(r["point"], (seed, []))[1].append(r)
-    for runs in groups.values():
-        for _, rs in runs.values():
-            rs.sort(key=lambda r: float(r["t0"]))
-    return groups
+    (seed, its windows in time order)}}."""
+    check_states(frame, where)
+    frame = frame.sort_values(["point", "t0"], kind="stable")
+    return {state: {point: (int(run["seed"].iloc[0]), run) for point, run in of_state.groupby("point", sort=True)}
+            for state, of_state in frame.groupby(["phi_large", "phi_small"], sort=True)}
 
 
 def mids(rs):
-    return [0.5 * (float(r["t0"]) + float(r["t1"])) for r in rs]
-
-
-def values(rs, key):
-    return [float(r[key]) if r.get(key) not in (None, "") else float("nan") for r in rs]
+    return 0.5 * (rs["t0"] + rs["t1"])
 
 
 def against_series(args, groups):
@@ -56,8 +47,8 @@ def against_series(args, groups):
     others = []
     for series in args.against or []:
         path = os.path.join(args.store, series, "windows.csv")
-        other = read_windows(path)
-        if not other:
+        other = window_frame(path)
+        if other.empty:
             raise SystemExit(f"granular.study: no banked windows of {series} (--against)")
         others.append((series, by_state_point(other, path)))
     if others and not any(g in o for g in groups for _, o in others):
@@ -71,14 +62,14 @@ def plot_column(axes, c, state, seeds, others, args):
     for (series, other), colour in zip(others, itertools.cycle(AGAINST_COLOURS)):
         for n, (point, (_, rs)) in enumerate(sorted(other.get(state, {}).items())):
             for row, (key, _) in enumerate(PLOT_ROWS):
-                axes[row][c].plot(mids(rs), values(rs, key), "-", color=colour, lw=1.0,
+                axes[row][c].plot(mids(rs), rs[key], "-", color=colour, lw=1.0,
                                   label=series if row == 0 and n == 0 else None)
     for point, (seed, rs) in sorted(seeds.items()):
         label = f"{args.series}/{point} (seed {seed})" if others else f"{point} (seed {seed})"
-        line, = axes[0][c].plot(mids(rs), values(rs, "psi6"), "o-", ms=3, label=label)
-        axes[0][c].plot(mids(rs), values(rs, "psi6_null_p95"), "--", color=line.get_color(), lw=0.8)
+        line, = axes[0][c].plot(mids(rs), rs["psi6"], "o-", ms=3, label=label)
+        axes[0][c].plot(mids(rs), rs["psi6_null_p95"], "--", color=line.get_color(), lw=0.8)
         for row, (key, _) in enumerate(PLOT_ROWS[1:], start=1):
-            axes[row][c].plot(mids(rs), values(rs, key), "o-", ms=3, color=line.get_color())
+            axes[row][c].plot(mids(rs), rs[key], "o-", ms=3, color=line.get_color())
     for row, (key, label) in enumerate(PLOT_ROWS):
         bm, bv, be = seed_band({p: rs for p, (_, rs) in seeds.items()}, key)
         if bm:
@@ -105,7 +96,7 @@ def plot(args):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = banked_windows(args)
-    if not rows:
+    if rows.empty:
         return 0
     groups = by_state_point(rows, os.path.join(args.store, args.series, "windows.csv"))
     others = against_series(args, groups)
@@ -124,25 +115,24 @@ def table(args):
     """The markdown table of docs/reproduction.md: Psi6 of each run in every --every-th banked
     window from the first, and in the last, with the S(k) peak of the last window; with --from
     and --to, of the windows wholly inside that span only (a long series' later part)."""
-    rows = rows_inside(banked_windows(args), args.t_from, args.t_to)
-    if not rows:
+    banked = banked_windows(args)
+    rows = banked[in_span(banked, args.t_from, args.t_to)]
+    if rows.empty:
         if args.t_from is not None or args.t_to is not None:
             span = f"{args.t_from if args.t_from is not None else 0:g}-{args.t_to if args.t_to is not None else math.inf:g}"
             print(f"no banked windows of {args.series} inside {span} s", file=sys.stderr)
             return 1
         return 0
-    runs = {}
-    for r in rows:
-        runs.setdefault(r["point"], {})[(float(r["t0"]), float(r["t1"]))] = r
-    spans = sorted({w for ws in runs.values() for w in ws})
+    rows = rows.drop_duplicates(["point", "t0", "t1"], keep="last")  # a window banked twice: its last row
+    spans = sorted({(float(a), float(b)) for a, b in zip(rows["t0"], rows["t1"])})
     shown = spans[::args.every]
     if spans[-1] not in shown:
         shown.append(spans[-1])
     last = spans[-1]
     print("| point | " + " | ".join(f"{a:g}-{b:g} s" for a, b in shown) + f" | S(k) peak, {last[0]:g}-{last[1]:g} s |")
     print("|---|" + "---|" * (len(shown) + 1))
-    for point, ws in sorted(runs.items()):
-        cell = lambda w, k, f: f.format(float(ws[w][k])) if w in ws else "-"
+    for point, ws in rows.set_index(["t0", "t1"]).groupby("point", sort=True):
+        cell = lambda w, k, f: f.format(ws.loc[w, k]) if w in ws.index else "-"
         print(f"| {point} | " + " | ".join(cell(w, "psi6", "{:.2f}") for w in shown) + f" | {cell(last, 'S_max', '{:.0f}')} |")
     return 0
 
