@@ -40,6 +40,7 @@ import os
 import sys
 
 import numpy as np
+import pandas as pd
 
 from .dump import read_dump
 from .stats import mean_err
@@ -220,37 +221,49 @@ def seed_mean(values):
     return m, (e if n > 1 else None), n
 
 
+def run_quantities(r):
+    """The pooled table's quantities of one run's result (None where the run has no value)."""
+    return {
+        "T_h_large": float(np.mean([w["T_h_large"] for w in r["windows"]])),
+        "T_h_small": float(np.mean([w["T_h_small"] for w in r["windows"]])) if r["N_s"] else None,
+        "T_h_large_phase_balanced": (r.get("T_h_phase_balanced") or {}).get("large"),
+        "rms_rel_large_end": r["displacement"][-1].get("rms_rel_1"),
+        "drift_end": r["displacement"][-1].get("drift"),
+        "D_large": r["D_large"],
+        "contact_peak": r["contact_peak"]}
+
+
+def check_seeds(phi_l, phi_s, rs):
+    """Two runs of one seed, or runs ending at different times, are not pooled (ValueError)."""
+    seeds = [r["seed"] for r in rs]
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): two runs of the same seed "
+                         f"({', '.join(r['run'] for r in rs)}): check them in separate calls")
+    if len({r["t_end"] for r in rs}) > 1:
+        ends = ", ".join(f"{r['run']} {r['t_end']:g} s" for r in rs)
+        raise ValueError(f"state point pl{phi_l:g}_ps{phi_s:g}: its runs end at different times ({ends}): "
+                         f"seeds pool only over the same span")
+
+
 def pooled(results):
     """Per state point, in the order of first appearance: the seeds' runs pooled (module doc).
     A state point is its (phi_l, phi_s) values, a seed its run's seed (config.json, the "seed" of
     a --json result). Raises ValueError where two runs of a point have the same seed (the same run
     twice, or the same point of two series) or the runs of a point end at different times."""
-    groups = {}
-    for r in results:
-        groups.setdefault((float(r["phi_l"]), float(r["phi_s"])), []).append(r)
+    if not results:
+        return []
+    # one row per run; object columns keep each value as the result holds it (an int stays an int in the JSON)
+    runs = pd.DataFrame([{"state_l": float(r["phi_l"]), "state_s": float(r["phi_s"]), "result": r, **run_quantities(r)}
+                         for r in results], dtype=object)
     out = []
-    for (phi_l, phi_s), rs in groups.items():
-        point = f"pl{phi_l:g}_ps{phi_s:g}"
-        seeds = [r["seed"] for r in rs]
-        if len(set(seeds)) != len(seeds):
-            raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): two runs of the same seed "
-                             f"({', '.join(r['run'] for r in rs)}): check them in separate calls")
-        if len({r["t_end"] for r in rs}) > 1:
-            ends = ", ".join(f"{r['run']} {r['t_end']:g} s" for r in rs)
-            raise ValueError(f"state point {point}: its runs end at different times ({ends}): "
-                             f"seeds pool only over the same span")
-        row = {"point": point, "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
+    for (phi_l, phi_s), group in runs.groupby(["state_l", "state_s"], sort=False):
+        rs = list(group["result"])
+        check_seeds(phi_l, phi_s, rs)
+        row = {"point": f"pl{phi_l:g}_ps{phi_s:g}", "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
                "runs": [r["run"] for r in rs], "t_end": sorted({r["t_end"] for r in rs}),
                "verdicts": sorted({r["verdict"] for r in rs})}
-        quantities = {
-            "T_h_large": [float(np.mean([w["T_h_large"] for w in r["windows"]])) for r in rs],
-            "T_h_small": [float(np.mean([w["T_h_small"] for w in r["windows"]])) if r["N_s"] else None for r in rs],
-            "T_h_large_phase_balanced": [(r.get("T_h_phase_balanced") or {}).get("large") for r in rs],
-            "rms_rel_large_end": [r["displacement"][-1].get("rms_rel_1") for r in rs],
-            "drift_end": [r["displacement"][-1].get("drift") for r in rs],
-            "D_large": [r["D_large"] for r in rs],
-            "contact_peak": [r["contact_peak"] for r in rs]}
-        for k, v in quantities.items():
+        for k in runs.columns.drop(["state_l", "state_s", "result"]):
+            v = list(group[k])
             m, e, n = seed_mean(v)
             row[k] = {"mean": m if n else None, "seed_error": e, "n": n,
                       "per_seed": [x if x is not None and x == x else None for x in v]}
