@@ -41,6 +41,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import LogNorm, Normalize  # noqa: E402
 
@@ -246,20 +247,16 @@ def draw_sk(ax, folder, title=None, log=True, k_lim=None):
 
 
 def draw_psi6(ax, runs):
-    by_l = {}
-    for r in runs:
-        if "summary" in r:
-            by_l.setdefault(r["phi_l"], []).append(r)
-    colours = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(by_l))))
-    for (phi_l, rs), colour in zip(sorted(by_l.items()), colours):
-        phi_s = np.array([r["phi_s"] for r in rs])
-        mean = np.array([nan(r["summary"]["psi6"]["mean"]) for r in rs])
-        err = np.array([nan(r["summary"]["psi6"]["stderr"]) for r in rs])
-        floor = np.array([nan(r["summary"]["psi6"]["floor"]) for r in rs])
-        order = np.argsort(phi_s)
-        ax.errorbar(phi_s[order], mean[order], yerr=np.nan_to_num(err[order]), marker="o", ms=4, capsize=3,
-                    color=colour, label=rf"$\phi_l^{{\mathrm{{2D}}}} = {phi_l:g}$")
-        ax.plot(phi_s[order], floor[order], color=colour, ls="--", lw=0.8)
+    psi6 = pd.DataFrame([{"phi_l": r["phi_l"], "phi_s": r["phi_s"],
+                          **{k: nan(r["summary"]["psi6"][k]) for k in ("mean", "stderr", "floor")}}
+                         for r in runs if "summary" in r], columns=["phi_l", "phi_s", "mean", "stderr", "floor"])
+    by_l = psi6.groupby("phi_l", sort=True)
+    colours = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, by_l.ngroups)))
+    for (phi_l, rs), colour in zip(by_l, colours):
+        rs = rs.iloc[np.argsort(rs["phi_s"].to_numpy())]
+        ax.errorbar(rs["phi_s"].to_numpy(), rs["mean"].to_numpy(), yerr=np.nan_to_num(rs["stderr"].to_numpy()), marker="o",
+                    ms=4, capsize=3, color=colour, label=rf"$\phi_l^{{\mathrm{{2D}}}} = {phi_l:g}$")
+        ax.plot(rs["phi_s"].to_numpy(), rs["floor"].to_numpy(), color=colour, ls="--", lw=0.8)
     ax.plot([], [], color="0.4", ls="--", lw=0.8, label=r"floor $1/\sqrt{N_l}$")
     ax.set_xlabel(r"$\phi_s^{\mathrm{2D}}$")
     ax.set_ylabel(r"$\Psi_6$")
@@ -301,12 +298,11 @@ def cmd_runs(args):
         print(f"granular.study plot: no usable run folder in {args.runs}", file=sys.stderr)
         return 2
     out = args.out
-    groups = {}
-    for r in runs:
-        groups.setdefault(r["phi_l"], []).append(r)
+    groups = pd.DataFrame({"phi_l": [r["phi_l"] for r in runs], "run": runs}).groupby("phi_l", sort=True)["run"]
     # g(R): one panel per phi_l and all side by side
-    fig_all, axes = plt.subplots(1, len(groups), figsize=(4.5 * len(groups), 3.6), squeeze=False)
-    for (phi_l, rs), ax_all, letter in zip(sorted(groups.items()), axes[0], "abcdefghij"):
+    fig_all, axes = plt.subplots(1, groups.ngroups, figsize=(4.5 * groups.ngroups, 3.6), squeeze=False)
+    for (phi_l, rs), ax_all, letter in zip(groups, axes[0], "abcdefghij"):
+        rs = list(rs)
         colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(rs)))
         curves = [(run_label(r), r["analysis"], c) for r, c in zip(rs, colours)]
         fig, ax = plt.subplots(figsize=(4.5, 3.6))
