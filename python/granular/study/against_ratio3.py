@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
 
 from . import convention as cc  # noqa: E402
 from . import reproduction as rp  # noqa: E402
@@ -40,28 +41,36 @@ def add_arguments(ap):
     ap.add_argument("--name", default="bidisperse", help="base name of the csv and png written to --out")
 
 
-def run(args):
-    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference, args.error).values()}
-    rows = {}
+def point_records(args):
+    """One row per analysed point folder of each series: its state point (key_of), its series and
+    its quantities (KEYS, core_hours, N, dt, and ll_contacts_early: the first second of sampling
+    against the analysis window, is the state still changing?). Object columns: a count stays an int."""
+    records = []
     for series in args.series:
         for folder in rp.points_of(args.runs, series):  # the analysed points only
             rec = rp.point_record(series, folder, args.analyse)
-            k = key_of(rec["phi_l"], rec["phi_s"])
-            row = rows.setdefault(k, {"phi_l": k[0], "phi_s": k[1]})
-            base = ref.get(k)
-            for key in KEYS:
-                row[f"{key}_ratio3"] = float(base[key]) if base and key in base and base[key] != "" else math.nan
-                row[f"{key}_{series}"] = rec[key]
-            row[f"core_hours_{series}"] = rec["wall_seconds"] / 3600
-            row[f"N_{series}"] = rec["N_l"] + rec["N_s"]
-            row[f"dt_{series}"] = rec["dt"]
-            # the first second of sampling against the analysis window: is the state still changing?
-            row[f"ll_contacts_early_{series}"] = rp.large_contacts(os.path.join(folder, "dump.lammpstrj"),
-                                                                   round(1.0 / rec["dt"]), round(2.0 / rec["dt"]))[0]
-    rows = [rows[k] for k in sorted(rows)]
-    cols = sorted({c for r in rows for c in r}, key=lambda c: (c not in ("phi_l", "phi_s"), c))
-    rp.write_csv(os.path.join(args.out, f"{args.name}.csv"), [{c: r.get(c, math.nan) for c in cols} for r in rows])
-    names = ["ratio3"] + args.series
+            phi_l, phi_s = key_of(rec["phi_l"], rec["phi_s"])
+            early = rp.large_contacts(os.path.join(folder, "dump.lammpstrj"), round(1.0 / rec["dt"]), round(2.0 / rec["dt"]))[0]
+            records.append({"phi_l": phi_l, "phi_s": phi_s, "series": series, **{k: rec[k] for k in KEYS},
+                            "core_hours": rec["wall_seconds"] / 3600, "N": rec["N_l"] + rec["N_s"], "dt": rec["dt"],
+                            "ll_contacts_early": early})
+    return pd.DataFrame(records, dtype=object)
+
+
+def point_table(records, ref):
+    """One row per state point (sorted): <quantity>_<series> for every series (NaN where a series
+    lacks the point; a point twice in a series: its last folder) and <key>_ratio3 of the reference."""
+    last = records.drop_duplicates(["phi_l", "phi_s", "series"], keep="last")
+    wide = last.pivot(index=["phi_l", "phi_s"], columns="series").sort_index()
+    wide.columns = [f"{q}_{series}" for q, series in wide.columns]
+    for key in KEYS:
+        wide[f"{key}_ratio3"] = [float(ref[k][key]) if k in ref and key in ref[k] and ref[k][key] != "" else math.nan
+                                 for k in wide.index]
+    cols = sorted(wide.columns)
+    return [{"phi_l": k[0], "phi_s": k[1], **{c: v[c] for c in cols}} for k, v in zip(wide.index, wide.to_dict("records"))]
+
+
+def figure(args, rows, names):
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     for ax, key, label in zip(axes, ["g_contact", "ll_contacts", "psi6"],
                               ["contact peak of g(R)", "large-large contacts per large sphere", "global Psi6"]):
@@ -82,6 +91,8 @@ def run(args):
     axes[0].legend(fontsize=6)
     rp.save(fig, os.path.join(args.out, f"{args.name}.png"))
 
+
+def markdown(args, rows, names):
     def cell(r, key, fmt="{:.3g}"):
         return " / ".join("-" if math.isnan(r.get(f"{key}_{n}", math.nan)) else fmt.format(r[f"{key}_{n}"]) for n in names)
 
@@ -89,10 +100,19 @@ def run(args):
     print("| point | contact peak | outer peak (R/d_l) | l-l contacts | l-l contacts at 1-2 s | Psi6 | Psi6 null p95 | S_max | core-h |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        ch = " / ".join(f"{r[f'core_hours_{n}']:.2f}" for n in args.series if f"core_hours_{n}" in r)
+        ch = " / ".join(f"{r[f'core_hours_{n}']:.2f}" for n in args.series if not math.isnan(r[f"core_hours_{n}"]))
         nulls = " / ".join("-" if math.isnan(r.get(f"psi6_null_p95_{n}", math.nan)) else f"{r[f'psi6_null_p95_{n}']:.3f}"
                            for n in args.series)
         early = " / ".join("-" if math.isnan(r.get(f"ll_contacts_early_{n}", math.nan)) else f"{r[f'll_contacts_early_{n}']:.3g}"
                            for n in args.series)
         print(f"| ({r['phi_l']}, {r['phi_s']}) | {cell(r, 'g_contact')} | {cell(r, 'g_outer')} ({cell(r, 'R_outer', '{:.2f}')}) | "
               f"{cell(r, 'll_contacts')} | {early} | {cell(r, 'psi6', '{:.3f}')} | {nulls} | {cell(r, 'S_max')} | {ch} |")
+
+
+def run(args):
+    ref = {key_of(r["phi_l"], r["phi_s"]): r for r in cc.reference_rows(args.reference, args.error).values()}
+    rows = point_table(point_records(args), ref)
+    rp.write_csv(os.path.join(args.out, f"{args.name}.csv"), rows)
+    names = ["ratio3"] + args.series
+    figure(args, rows, names)
+    markdown(args, rows, names)

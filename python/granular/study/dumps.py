@@ -78,11 +78,12 @@ def runs_covering(args, t_from, t_to, states=None):
 
 def rdf_curves(args, t_from, t_to, states=None):
     """{(phi_l, phi_s): [(run label, R / d_l, g)]} of runs_covering."""
-    curves = {}
+    found = []
     for run in runs_covering(args, t_from, t_to, states):
         d = rp.read_csv(os.path.join(run.out, "rdf.csv"))
-        curves.setdefault((run.phi_l, run.phi_s), []).append((f"{run.series}/{run.point}", d["r_over_d"], d["g"]))
-    return curves
+        found.append({"phi_l": run.phi_l, "phi_s": run.phi_s, "curve": (f"{run.series}/{run.point}", d["r_over_d"], d["g"])})
+    found = pd.DataFrame(found, columns=["phi_l", "phi_s", "curve"])
+    return {state: list(of_state["curve"]) for state, of_state in found.groupby(["phi_l", "phi_s"], sort=False)}
 
 
 def rdf_figure(pooled, t_from, t_to, path):
