@@ -18,6 +18,8 @@ import os
 import statistics
 import sys
 
+import pandas as pd
+
 from . import reproduction as rp  # noqa: E402
 from .runs import run_point  # noqa: E402
 from .stats import mean_err  # noqa: E402
@@ -57,8 +59,9 @@ def run_value(folder, analyse, key):
 
 def paired_series(runs, series):
     """{point: {"step": [folders], "skip": [folders]}} of the finished runs of a series, by the
-    state point and free-flight path of each run's config.json (a point labelled pl<phi_l>_ps<phi_s>)."""
-    out = {}
+    state point and free-flight path of each run's config.json (a point labelled pl<phi_l>_ps<phi_s>),
+    in the order of first appearance."""
+    found = []
     base = os.path.join(runs, series)
     for n in sorted(os.listdir(base)) if os.path.isdir(base) else []:
         folder = os.path.join(base, n)
@@ -67,8 +70,10 @@ def paired_series(runs, series):
             continue
         mode = rp.load_json(os.path.join(folder, "config.json"))["free_flight"]
         if mode in ("step", "skip"):
-            out.setdefault(f"pl{where[0]:g}_ps{where[1]:g}", {"step": [], "skip": []})[mode].append(folder)
-    return out
+            found.append({"point": f"pl{where[0]:g}_ps{where[1]:g}", "mode": mode, "folder": folder})
+    found = pd.DataFrame(found, columns=["point", "mode", "folder"])
+    return {point: {m: list(of_point.loc[of_point["mode"] == m, "folder"]) for m in ("step", "skip")}
+            for point, of_point in found.groupby("point", sort=False)}
 
 
 def add_arguments(ap):
