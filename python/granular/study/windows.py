@@ -29,14 +29,10 @@ def whole_windows(t_from, t_to, width):
     return range(math.ceil(t_from / width - 1e-9), math.floor(t_to / width + 1e-9))
 
 
-def rows_inside(rows, t_from=None, t_to=None):
-    """The banked window rows that lie wholly inside [t_from, t_to] (an end given as None is open)."""
-    lo = -math.inf if t_from is None else t_from - 1e-9
-    hi = math.inf if t_to is None else t_to + 1e-9
-    return [r for r in rows if float(r["t0"]) >= lo and float(r["t1"]) <= hi]
-
-
 def read_windows(path):
+    """The rows of a table (dicts of its cells as text; none where no file). For the commands that
+    rewrite a table (bank, adopt): a row goes back as it was read. The analyses read windows.csv
+    with window_frame."""
     if not os.path.exists(path):
         return []
     with open(path) as f:
@@ -124,16 +120,6 @@ STATE_KEYS = ("psi6", "psi6_null_p95", "psi6_local", "S_max", "g_contact", "g_ou
 
 
 STATE_COLUMNS = ("phi_large", "phi_small", "seed")
-
-
-def state_of(row, where):
-    """(phi_large, phi_small, seed) of a banked window row; a row without them (banked before the
-    state columns were written) stops the command, naming the file."""
-    missing = [c for c in STATE_COLUMNS if row.get(c) in (None, "")]
-    if missing:
-        raise SystemExit(f"granular.study: {where}: the rows of {row['point']} have no {', '.join(missing)} "
-                         f"(columns {', '.join(STATE_COLUMNS)}: the run's state point and seed, from its config.json)")
-    return float(row["phi_large"]), float(row["phi_small"]), int(float(row["seed"]))
 
 
 def window_frame(path):
