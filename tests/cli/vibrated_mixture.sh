@@ -39,6 +39,11 @@ PYEOF" "outputs do not parse as expected"
 # 2. Same inputs and seed: identical outputs. Another seed: different.
 "$V" --out "$T/b" "${SHORT[@]}" 2>/dev/null
 check "cmp -s '$T/a/dump.lammpstrj' '$T/b/dump.lammpstrj' && cmp -s '$T/a/series.csv' '$T/b/series.csv'" "not deterministic"
+# The checkpoint too, byte for byte but its last 40 bytes: the run's wall-clock seconds, the two
+# outputs' lengths and the file's checksum (the skip engine's pending events once carried
+# padding bytes that differed from process to process).
+ck=$(( $(stat -c%s "$T/a/checkpoint.bin") - 40 ))
+check "cmp -s -n $ck '$T/a/checkpoint.bin' '$T/b/checkpoint.bin'" "checkpoint.bin differs between two identical runs"
 "$V" --out "$T/c" "${SHORT[@]}" --seed 7 2>/dev/null
 check "! cmp -s '$T/a/initial.data' '$T/c/initial.data'" "--seed has no effect"
 

@@ -8,6 +8,7 @@
 // woke (a woken sphere goes last, a sleeper's place is taken by the last): the passes of a step
 // walk it, so their cost follows the awake spheres, not all of them.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,25 @@ struct wake_event {
     return a.sphere < b.sphere;
   }
 };
+
+/// A wake_event as a checkpoint stores it: the same fields at the same offsets, with the
+/// padding bytes written as zeros, so that a checkpoint's bytes depend on the state alone
+/// (a wake_event's own padding holds whatever the stack held). Checkpoints written before
+/// this record existed load unchanged.
+struct wake_event_record {
+  std::int64_t step;
+  wake_reason kind;
+  std::uint8_t padding_after_kind[3];
+  index_t sphere;
+  std::uint32_t sleep_count;
+  std::uint32_t padding_at_end;
+  static wake_event_record of(const wake_event& e) { return {e.step, e.kind, {0, 0, 0}, e.sphere, e.sleep_count, 0}; }
+  wake_event event() const { return {step, kind, sphere, sleep_count}; }
+};
+static_assert(sizeof(wake_event_record) == sizeof(wake_event) && offsetof(wake_event_record, kind) == offsetof(wake_event, kind) &&
+                  offsetof(wake_event_record, sphere) == offsetof(wake_event, sphere) &&
+                  offsetof(wake_event_record, sleep_count) == offsetof(wake_event, sleep_count),
+              "wake_event_record must have wake_event's layout (the checkpoint format)");
 
 /// An awake sphere's clearance from its sleeping partners (skip_engine::pair_pass):
 /// none of them can touch it while |x - position| + speed tau + |g| tau^2 / 2 < gap, tau the
@@ -140,19 +160,21 @@ public:
   template <class Archive>
   void save(Archive& a) const {
     a.put(awake_); a.put(awake_list_); a.put(place_); a.put(quiet_); a.put(sleeps_); a.put(flight_); a.put(wall_due_); a.put(retry_); a.put(next_);
-    std::vector<wake_event> pending;
-    for (const auto& b : fine_) pending.insert(pending.end(), b.begin(), b.end());
-    for (const auto& b : coarse_) pending.insert(pending.end(), b.begin(), b.end());
+    std::vector<wake_event_record> pending;
+    for (const auto& b : fine_)
+      for (const auto& e : b) pending.push_back(wake_event_record::of(e));
+    for (const auto& b : coarse_)
+      for (const auto& e : b) pending.push_back(wake_event_record::of(e));
     a.put(pending);
     a.put(counters);
   }
   template <class Archive>
   void load(Archive& a) {
     a.get(awake_); a.get(awake_list_); a.get(place_); a.get(quiet_); a.get(sleeps_); a.get(flight_); a.get(wall_due_); a.get(retry_); a.get(next_);
-    std::vector<wake_event> pending;
+    std::vector<wake_event_record> pending;
     a.get(pending);
     clear_wheel();
-    for (const auto& e : pending) push(e);
+    for (const auto& e : pending) push(e.event());
     a.get(counters);
   }
 
