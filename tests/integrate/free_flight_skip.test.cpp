@@ -19,6 +19,7 @@
 #include <granular/walls/flat_walls.hpp>
 
 #include "shaken_mixture.hpp"
+#include "skip_follows_step.hpp"
 
 using namespace granular;
 
@@ -56,18 +57,7 @@ TEST_CASE("audit: no sleeper touches anything or leaves its skin in 10^5 shaken 
 
 TEST_CASE("the skip path follows the step path: contacts and positions", "[free_flight][skip]") {
   auto step = make(mixture(), false), skip = make(mixture(), true);
-  std::vector<std::size_t> a, b;
-  integrate(step, 2000, every(1, [&](const sim_t& s) { a.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
-  integrate(skip, 2000, every(1, [&](const sim_t& s) { b.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
-  CHECK(a == b);
-  real worst = 0;
-  for (std::size_t i = 0; i < step.particles().size(); ++i) {
-    vec3 d = step.particles().position[i] - skip.particles().position[i];
-    step.boundary().minimum_image(d);
-    worst = std::max(worst, d.norm());
-  }
-  INFO("largest position difference after 2000 steps: " << worst << " m");
-  CHECK(worst < 1e-9);
+  check_skip_follows_step(step, skip, 2000);
   CHECK(skip.free_flight().awake_sphere_steps < skip.free_flight().sphere_steps);
 }
 

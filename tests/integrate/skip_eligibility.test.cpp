@@ -19,6 +19,7 @@
 #include <granular/walls/flat_walls.hpp>
 
 #include "shaken_mixture.hpp"
+#include "skip_follows_step.hpp"
 
 using namespace granular;
 
@@ -126,19 +127,7 @@ TEST_CASE("eligibility: two superposed sines with their flight bounds skip, and 
   CHECK(c.awake_sphere_steps < c.sphere_steps / 2);
 
   auto step = mixture(drive, false), skip = mixture(drive, true);
-  std::vector<std::size_t> a, b;
-  using sim = decltype(step);
-  integrate(step, 2000, every(1, [&](const sim& s) { a.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
-  integrate(skip, 2000, every(1, [&](const sim& s) { b.push_back(s.pair_contacts() * 1000 + s.wall_contacts()); }));
-  CHECK(a == b);
-  real worst = 0;
-  for (std::size_t i = 0; i < step.particles().size(); ++i) {
-    vec3 d = step.particles().position[i] - skip.particles().position[i];
-    step.boundary().minimum_image(d);
-    worst = std::max(worst, d.norm());
-  }
-  INFO("largest position difference after 2000 steps: " << worst << " m");
-  CHECK(worst < 1e-9);
+  check_skip_follows_step(step, skip, 2000);
 }
 
 TEST_CASE("eligibility: a user stepper asked to skip is refused by name", "[free_flight][eligibility]") {
