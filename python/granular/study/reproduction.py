@@ -43,6 +43,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .dump import read_dump  # noqa: E402
 from .plot import draw_discs, draw_sk, draw_snapshot, read_csv  # noqa: E402
 from .options import positive_float  # noqa: E402
 from .runs import load_json  # noqa: E402
@@ -154,40 +155,16 @@ def large_contacts(dump, step_from, step_to=None, tol=1.02):
     x and y periodic) over the dump frames with step_from <= timestep (<= step_to), and the
     mean height <z> of the large spheres: a direct measure of clustering (docs/model.md §5, 1)."""
     counts, heights = [], []
-
-    def finish(frame):
-        if frame is None or not frame["rows"]:
-            return
-        a = np.array(frame["rows"], dtype=float)
-        x, y, z, rad = a[:, 0], a[:, 1], a[:, 2], a[:, 3]
-        counts.append(frame_large_contacts(x, y, z, rad, *frame["box"], tol=tol))
+    for step, cols, box in read_dump(dump):
+        if step < step_from or (step_to is not None and step > step_to):
+            continue
+        large = cols["type"] == 1
+        if not large.any():
+            continue
+        z = cols["z"][large]
+        counts.append(frame_large_contacts(cols["x"][large], cols["y"][large], z, cols["radius"][large],
+                                           box[0][1] - box[0][0], box[1][1] - box[1][0], tol=tol))
         heights.append(z.mean())
-
-    frame, item, cols, box = None, None, None, []
-    with open(dump) as f:
-        for line in f:
-            if line.startswith("ITEM:"):
-                item = line[6:].strip()
-                if item.startswith("ATOMS"):
-                    cols = {c: i for i, c in enumerate(item.split()[1:])}
-                elif item.startswith("BOX"):
-                    box = []
-                continue
-            if item == "TIMESTEP":
-                finish(frame)
-                step = int(line)
-                keep = step >= step_from and (step_to is None or step <= step_to)
-                frame = {"rows": [], "box": None} if keep else None
-            elif item.startswith("BOX"):
-                lo, hi = (float(v) for v in line.split()[:2])
-                box.append(hi - lo)
-                if frame is not None and len(box) == 2:
-                    frame["box"] = tuple(box)
-            elif item.startswith("ATOMS") and frame is not None:
-                w = line.split()
-                if w[cols["type"]] == "1":
-                    frame["rows"].append((w[cols["x"]], w[cols["y"]], w[cols["z"]], w[cols["radius"]]))
-    finish(frame)
     return (float(np.mean(counts)) if counts else float("nan"),
             float(np.mean(heights)) if heights else float("nan"))
 
