@@ -123,3 +123,7 @@ if(GRANULAR_PYTHON_EXECUTABLE)
             --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/study)
   set_tests_properties(python_pytest PROPERTIES TIMEOUT 900)
 endif()
+
+# The headers' shape: no function in include/ longer than 60 lines (a text scan, itself tested).
+add_test(NAME include_function_length_scanner COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/shape/function_length.py --self-test)
+add_test(NAME include_function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/shape/function_length.py ${PROJECT_SOURCE_DIR}/include 60)
