@@ -8,11 +8,14 @@
 // step, threads, spatial order) and, for a scene whose policies allow it (SkipEligibleScene,
 // integrate/skip_eligibility.hpp), the skip engine (integrate/skip_engine.hpp: spheres in free
 // flight sleep on their parabola). run_settings::skip_free_flight chooses between them; a
-// checkpoint written by one continues on the other after one conversion.
+// checkpoint written by one continues on the other after one conversion. What the accessors
+// show (particles, pairs and their histories, contacts) is exact after every run() call on
+// either engine.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -24,6 +27,7 @@
 #include <granular/core/sentinel.hpp>
 #include <granular/core/work_sharing.hpp>
 #include <granular/integrate/free_flight_schedule.hpp>
+#include <granular/integrate/pair_snapshot.hpp>
 #include <granular/integrate/skip_eligibility.hpp>
 #include <granular/integrate/skip_engine.hpp>
 #include <granular/integrate/step_engine.hpp>
@@ -74,6 +78,7 @@ public:
   using pair_pass_type = pair_pass<law>;
   using state_type = simulation_state<Scene>;
   using forces_type = typename state_type::forces_type; ///< the scene's extra forces (std::tuple)
+  using pair_forces_type = typename state_type::pair_forces_type; ///< the scene's pair forces (std::tuple)
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
   /// Free flight can be skipped when the scene's policies allow it (integrate/skip_eligibility.hpp:
@@ -83,9 +88,10 @@ public:
 
   simulation(particles_type particles, pair_table<params_type> pair_params, std::vector<params_type> wall_params,
              walls_type walls, boundary_type boundary, search_type search, run_settings settings,
-             forces_type forces = {})
+             forces_type forces = {}, pair_forces_type pair_forces = {})
       : simulation(restore_from_checkpoint, std::move(particles), std::move(pair_params), std::move(wall_params),
-                   std::move(walls), std::move(boundary), std::move(search), settings, std::move(forces)) {
+                   std::move(walls), std::move(boundary), std::move(search), settings, std::move(forces),
+                   std::move(pair_forces)) {
     if (const numeric_fault f = st_.finite_check()) f.raise();
     st_.wrap_positions();
     if (st_.s.spatial_order_every > 0) step_.renumber(st_);
@@ -101,12 +107,13 @@ public:
       : simulation(std::move(particles), std::move(pair_params), std::move(wall_params), std::move(walls),
                    std::move(boundary), std::move(search), skipping(settings), std::move(forces)) {}
 
-  /// As above, but leave forces, lists and histories for load() to fill.
+  /// As above, but leave forces, lists and histories for load() to fill. A scene whose pair
+  /// forces reach beyond the search's skin is refused (invalid_parameter, naming both).
   simulation(restore_from_checkpoint_t, particles_type particles, pair_table<params_type> pair_params,
              std::vector<params_type> wall_params, walls_type walls, boundary_type boundary, search_type search,
-             run_settings settings, forces_type forces = {})
+             run_settings settings, forces_type forces = {}, pair_forces_type pair_forces = {})
       : st_(std::move(particles), std::move(pair_params), std::move(wall_params), std::move(walls), std::move(boundary),
-            settings, std::move(forces)),
+            settings, std::move(forces), std::move(pair_forces)),
         step_(std::move(search)) {
     const run_settings& s = st_.s;
     if (s.skip_free_flight && !can_skip_free_flight)
@@ -128,6 +135,7 @@ public:
     st_.fault = {};
     st_.timer.start();
     if constexpr (can_skip_free_flight) {
+      skip_pairs_.stale();
       if (st_.s.skip_free_flight) {
         if (!skip_.started(st_.p.size())) skip_.begin(st_, step_.list()); // from the step engine's state
         skip_.run(st_, steps);
@@ -151,8 +159,10 @@ public:
   void set_threads(int threads) { st_.s.threads = std::max(1, threads); }
 
   // --- state ------------------------------------------------------------------------------
-  /// The state at the end of the last run() call. With skip_free_flight, a sleeping sphere's
-  /// motion is its flight: changes written here between calls reach the awake spheres only.
+  /// The state at the end of the last run() call, on either engine (the skip engine writes its
+  /// sleepers' positions and velocities from their flights). With skip_free_flight, a sleeping
+  /// sphere's motion is its flight: changes written here between calls reach the awake spheres
+  /// only.
   particles_type& particles() { return st_.p; }
   const particles_type& particles() const { return st_.p; }
   std::int64_t step_count() const { return st_.n; }
@@ -161,27 +171,43 @@ public:
   const run_settings& settings() const { return st_.s; }
   const boundary_type& boundary() const { return st_.boundary; }
   const walls_type& walls() const { return st_.walls; }
+  /// The search policy with its state (on the skip engine: its skin; the state is the step
+  /// engine's at the change of engine).
   const search_type& search() const { return step_.list().search(); }
-  /// The step engine's neighbour list (with skip_free_flight it is the list at the start: the
-  /// skip engine keeps its own rows, refreshed per sphere).
-  const pair_list& pairs() const { return step_.list().pairs(); }
+  /// The pairs the engine holds, as a half list (pair_list: partners j > i, rows sorted): every
+  /// pair that touched at the last force evaluation is in it, and more within the search's
+  /// skin. On the step engine, its neighbour list; on the skip engine, the pairs of its rows,
+  /// copied when read after a run() (integrate/pair_snapshot.hpp; not safe to call from two
+  /// threads at once).
+  const pair_list& pairs() const {
+    if constexpr (can_skip_free_flight)
+      if (on_skip_engine()) return skip_pairs().pairs();
+    return step_.list().pairs();
+  }
   const pair_table<params_type>& pair_parameters() const { return st_.pair_params; }
   const std::vector<params_type>& wall_parameters() const { return st_.wall_params; }
   /// The scene's extra forces with their parameters (std::get<F>(sim.forces()).member = ...).
   forces_type& forces() { return st_.forces; }
   const forces_type& forces() const { return st_.forces; }
+  /// The scene's pair forces with their parameters (std::get<F>(sim.pair_forces()).member = ...).
+  pair_forces_type& pair_forces() { return st_.pair_forces; }
+  const pair_forces_type& pair_forces() const { return st_.pair_forces; }
 
-  /// Tangential histories: one per neighbour-list entry, and one per particle per wall.
-  const std::vector<history_type>& pair_histories() const { return step_.list().histories(); }
+  /// Tangential histories: one per entry of pairs() (zero for a pair not touching), on either
+  /// engine; and one per particle per wall.
+  const std::vector<history_type>& pair_histories() const {
+    if constexpr (can_skip_free_flight)
+      if (on_skip_engine()) return skip_pairs().histories();
+    return step_.list().histories();
+  }
   const auto& wall_histories() const { return st_.wall_contacts.histories(); }
 
   /// Every pair touching at the last force evaluation, once, as f(i, j, history) with slots
-  /// i < j, on either engine (the engine's own contacts: exact on the skip engine too, where
-  /// pairs() and pair_histories() are the list at its start).
+  /// i < j, on either engine (the engine's own contacts, without a copy).
   template <class F>
   void for_each_pair_contact(F&& f) const {
     if constexpr (can_skip_free_flight)
-      if (st_.s.skip_free_flight && skip_.started(st_.p.size())) return skip_.for_each_contact(st_, f);
+      if (on_skip_engine()) return skip_.for_each_contact(st_, f);
     step_.for_each_contact(st_, f);
   }
 
@@ -241,6 +267,7 @@ public:
     a.get(flags);
     load_ids(a, flags & 2);
     if constexpr (can_skip_free_flight) {
+      skip_pairs_.stale();
       // A state of the step engine continued with skipping: the first run() starts the skip
       // engine from it (everyone awake, the touching pairs' histories taken from the list), as
       // it does for a new scene. On the step engine the skip state is not kept.
@@ -262,6 +289,19 @@ public:
   }
 
 private:
+  /// Whether the skip engine holds the state (skip_free_flight, after its first run() or load()).
+  bool on_skip_engine() const {
+    if constexpr (can_skip_free_flight) return st_.s.skip_free_flight && skip_.started(st_.p.size());
+    else return false;
+  }
+
+  /// The skip engine's pairs, copied once per state.
+  const auto& skip_pairs() const {
+    if (!skip_pairs_.current())
+      skip_pairs_.assign(st_.p.size(), [&](auto&& f) { skip_.for_each_pair(f); });
+    return skip_pairs_;
+  }
+
   static run_settings skipping(run_settings s) {
     s.skip_free_flight = true;
     return s;
@@ -299,6 +339,9 @@ private:
   state_type st_;
   step_engine<Scene> step_;
   [[no_unique_address]] typename detail::skip_engine_of<Scene>::type skip_;
+  /// pairs() and pair_histories() on the skip engine (a cache: filled when read).
+  [[no_unique_address]] mutable std::conditional_t<can_skip_free_flight, pair_snapshot<history_type>, detail::no_skip_engine>
+      skip_pairs_;
   static inline const free_flight_counters no_counters_{};
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // The state of a simulation, apart from the engine that steps it: the particles, the parameter
-// tables, walls, boundary, settings, the clock, the wall contacts, the ids of the slots, and
+// tables, walls, boundary, settings, the scene's extra forces (body and pair), the clock, the
+// wall contacts, the ids of the slots, and
 // what the last step found (contacts, fault, profile). Both stepping engines
 // (integrate/step_engine.hpp, integrate/skip_engine.hpp) advance it; each keeps its own
 // working members, and its pair contacts, apart. The phases that both engines share on it live
@@ -12,9 +13,10 @@
 #include <vector>
 
 #include <granular/contact/pair_pass.hpp>
-#include <granular/core/body_forces.hpp>
 #include <granular/contact/pair_table.hpp>
+#include <granular/core/body_forces.hpp>
 #include <granular/core/errors.hpp>
+#include <granular/core/pair_forces.hpp>
 #include <granular/core/particles.hpp>
 #include <granular/core/phase_timer.hpp>
 #include <granular/core/sentinel.hpp>
@@ -73,6 +75,9 @@ struct simulation_state {
   static constexpr std::size_t wall_count = walls_type::count;
   using forces_type = typename forces_of_t<Scene>::tuple_type;
   static constexpr std::size_t force_count = forces_of_t<Scene>::count;
+  using pair_force_list = pair_forces_of_t<Scene>;
+  using pair_forces_type = typename pair_force_list::tuple_type;
+  static constexpr std::size_t pair_force_count = pair_force_list::count;
 
   particles_type p;
   pair_table<params_type> pair_params;
@@ -83,6 +88,7 @@ struct simulation_state {
   wall_settings wall_s;
   wall_pass<law, walls_type> wall_contacts; ///< the wall pass with its contacts (histories, touch flags)
   [[no_unique_address]] forces_type forces; ///< the scene's extra forces, with their parameters
+  [[no_unique_address]] pair_forces_type pair_forces; ///< the scene's pair forces, with their parameters
   std::int64_t n = 0;                       ///< the step
   std::size_t pair_touching = 0, wall_touching = 0; ///< contacts at the last force evaluation
   phase_timer timer;
@@ -93,10 +99,11 @@ struct simulation_state {
   std::size_t renumberings = 0;
 
   simulation_state(particles_type particles, pair_table<params_type> pairs, std::vector<params_type> wall_table,
-                   walls_type w, boundary_type b, run_settings settings, forces_type extra = {})
+                   walls_type w, boundary_type b, run_settings settings, forces_type extra = {},
+                   pair_forces_type pair_extra = {})
       : p(std::move(particles)), pair_params(std::move(pairs)), wall_params(std::move(wall_table)), walls(std::move(w)),
         boundary(std::move(b)), s(settings), wall_s{s.dt, s.overlap_limit, s.wall_lever_full_radius},
-        forces(std::move(extra)), timer(s.profile) {
+        forces(std::move(extra)), pair_forces(std::move(pair_extra)), timer(s.profile) {
     validate();
     wall_contacts.resize(p.size());
   }

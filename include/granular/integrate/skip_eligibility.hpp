@@ -5,7 +5,8 @@
 //   - its stepper moves a free sphere on the exact parabola (ExactFreeFlightStepper),
 //   - its walls can predict a flight's first contact (FlightBoundedWalls: for flat_walls, a
 //     motion with its flight bounds, FlightBoundedMotion),
-//   - its law and its extra forces act only in contact (ContactOnlyForce), and the law keeps
+//   - its law and its extra forces act only in contact (ContactOnlyForce; a scene with pair
+//     forces, which reach beyond contact, fails PairForcesOnlyInContact), and the law keeps
 //     touch flags, which say when a contact ended (ContactEndsTracked: a law with friction),
 //   - its search has a skin and tracks the displacements (SkinSearch: verlet_list).
 // A scene that fails any of them runs on the step engine; asking it to skip is refused with a
@@ -16,6 +17,7 @@
 
 #include <granular/core/body_forces.hpp>
 #include <granular/core/concepts.hpp>
+#include <granular/core/pair_forces.hpp>
 #include <granular/core/type_name.hpp>
 #include <granular/core/types.hpp>
 #include <granular/integrate/free_flight.hpp>
@@ -38,6 +40,7 @@ concept SkinSearch = bool(S::tracks_displacement) && requires(const S& s) {
 template <class Scene>
 concept SkipEligibleScene = ExactFreeFlightStepper<typename Scene::integrator> && FlightBoundedWalls<typename Scene::walls> &&
                             ContactOnlyForce<typename Scene::law> && forces_of_t<Scene>::contact_only &&
+                            PairForcesOnlyInContact<pair_forces_of_t<Scene>> &&
                             ContactEndsTracked<typename Scene::law> &&
                             SkinSearch<typename Scene::search>;
 
@@ -85,6 +88,10 @@ std::string skip_refusal() {
     return "its force " +
            std::string(type_name<typename detail::first_free_motion_force_of<forces_of_t<Scene>>::type>()) +
            " acts beyond contact or on a free sphere (ContactOnlyForce: a force that acts only in contact)";
+  else if constexpr (!PairForcesOnlyInContact<pair_forces_of_t<Scene>>)
+    return "its pair force " + pair_force_names<pair_forces_of_t<Scene>>() + " acts beyond contact (reach " +
+           length_text(pair_forces_of_t<Scene>::reach) +
+           "; ContactOnlyForce: a force that acts only in contact, PairForcesOnlyInContact)";
   else if constexpr (!ContactEndsTracked<L>)
     return "its law " + std::string(type_name<L>()) +
            " keeps no touch flags to tell when a contact ended (ContactEndsTracked: a law with friction)";

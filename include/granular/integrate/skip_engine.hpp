@@ -164,6 +164,14 @@ public:
         if (e.partner > static_cast<index_t>(i) && s.touching(static_cast<index_t>(i), e.partner))
           f(static_cast<index_t>(i), e.partner, rows_.history(e.pair));
   }
+  /// Every pair of the rows, touching or not, once, as f(i, j, history), i < j, in the order of
+  /// the rows: the pairs that can touch before the next refresh (simulation::pairs()).
+  template <class F>
+  void for_each_pair(F&& f) const {
+    for (std::size_t i = 0; i < ff_.size(); ++i)
+      for (const auto& e : rows_.row(i))
+        if (e.partner > static_cast<index_t>(i)) f(static_cast<index_t>(i), e.partner, rows_.history(e.pair));
+  }
 
   const free_flight_counters& counters() const { return ff_.counters; }
   /// Whether sphere i is asleep on its flight (false before the first run).

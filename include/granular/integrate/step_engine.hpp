@@ -5,18 +5,23 @@
 //      drift (the integrator's stage hooks), the displacement tally, the force reset to m g;
 //   2. neighbour phase: the rebuild decision, and a rebuild (positions checked and wrapped)
 //      or, every check_interval steps, the position check alone;
-//   3. pair pass; 4. wall pass; 5. the verdict of the sentinels (simulation_state::verdict).
+//   3. pair pass; 4. wall pass, then the scene's pair forces (core/pair_forces.hpp) and body
+//      forces (core/body_forces.hpp); 5. the verdict of the sentinels (simulation_state::verdict).
 // Each phase is written once, for one thread or an OpenMP team (core/work_sharing.hpp); a
 // phase reports to its thread's slot, and faults leave the loop as values, raised once.
 // The engine owns the neighbour list with the pair contacts (histories, touch flags), the pair
-// pass's buffers and the threads' slots; it renumbers the spheres in cell order on request.
+// pass's buffers and the threads' slots; it renumbers the spheres in cell order on request. With
+// pair forces the list is also rebuilt when a sphere has moved (skin - reach)/2, so that it
+// holds every pair within R_i + R_j + reach.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include <granular/contact/pair_pass.hpp>
+#include <granular/core/pair_forces.hpp>
 #include <granular/core/work_sharing.hpp>
+#include <granular/integrate/skip_eligibility.hpp>
 #include <granular/neighbor/neighbor_list.hpp>
 #include <granular/neighbor/spatial_order.hpp>
 #include <granular/simulation_state.hpp>
@@ -30,8 +35,19 @@ public:
   using state_type = simulation_state<Scene>;
   using list_type = typename state_type::list_type;
   static constexpr std::size_t wall_count = state_type::wall_count;
+  using pair_force_list = typename state_type::pair_force_list;
+  static constexpr bool has_pair_forces = pair_force_list::count > 0;
+  static_assert(!has_pair_forces || SkinSearch<typename Scene::search>,
+                "a scene with pair forces needs a neighbour search with a skin (SkinSearch, as verlet_list)");
 
-  explicit step_engine(typename Scene::search search) : list_(std::move(search)) {}
+  /// Refused (invalid_parameter) when the scene's pair forces reach beyond the search's skin.
+  explicit step_engine(typename Scene::search search) : list_(std::move(search)) {
+    if constexpr (has_pair_forces) {
+      const real skin = list_.search().skin, margin = 0.5 * (skin - pair_force_list::reach);
+      check_pair_reach<pair_force_list>(skin);
+      reach_rebuild2_ = margin * margin;
+    }
+  }
 
   /// Advance `steps` steps on settings().threads threads (bit-identical for any count).
   void run(state_type& st, std::int64_t steps) {
@@ -94,6 +110,7 @@ private:
   void reserve_threads(int threads) {
     slots_.resize(static_cast<std::size_t>(threads));
     pairs_.reserve_threads(static_cast<std::size_t>(threads));
+    if constexpr (has_pair_forces) pair_forces_.reserve_threads(static_cast<std::size_t>(threads));
   }
 
   /// The step sequencer, run by every thread of the team.
@@ -146,6 +163,7 @@ private:
     st.timer.lap(st.profile.integrate);
     ++st.n;
     rebuild_now_ = list_.needs_rebuild(st.p, moved);
+    if constexpr (has_pair_forces) rebuild_now_ = rebuild_now_ || !(moved.max_d2 <= reach_rebuild2_);
     if (rebuild_now_) {
       st.fault = st.finite_check();
       if (!st.fault) st.wrap_positions();
@@ -157,9 +175,9 @@ private:
     }
   }
 
-  /// Phases 3 and 4: pair forces, then wall forces (LAMMPS's order), then the scene's extra
-  /// forces; each thread's tallies go to its slot. No barrier between them: each thread adds
-  /// only to the spheres it owns.
+  /// Phases 3 and 4: contact forces of the pairs, then of the walls (LAMMPS's order), then the
+  /// scene's pair forces and body forces; each thread's tallies go to its slot. No barrier
+  /// between them (but the pair forces' own): each thread adds only to the spheres it owns.
   template <class Team>
   void force_passes(Team tm, state_type& st, force_call call = force_call::step) {
     step_slot& slot = slots_[static_cast<std::size_t>(tm.rank())];
@@ -168,6 +186,7 @@ private:
     if constexpr (wall_count > 0)
       slot.walls = st.wall_contacts.run(tm, st.p, st.wall_params, st.wall_contacts.state(st.walls, st.time()), st.wall_s, st.n,
                                          call);
+    if constexpr (has_pair_forces) pair_forces_.run(tm, st.p, st.boundary, list_.pairs(), st.pair_forces, st.time());
     if constexpr (state_type::force_count > 0) {
       const real t = st.time();
       tm.for_owned_nowait(st.p.size(), [&](std::size_t i) { st.add_forces(i, t); });
@@ -178,6 +197,8 @@ private:
   list_type list_;
   pair_pass<typename Scene::law> pairs_;
   thread_slots<step_slot> slots_;
+  [[no_unique_address]] pair_force_pass<pair_force_list> pair_forces_;
+  real reach_rebuild2_ = 0; ///< with pair forces: ((skin - reach)/2)^2, the displacement that rebuilds
   bool rebuild_now_ = false;
 };
 
