@@ -1,7 +1,7 @@
 // The other extensions of docs/architecture.md, checked against what they claim: a neighbour
 // search (the same list as verlet_list, so the same trajectory bit for bit, on 1 and 2
 // threads), a stepper (symplectic Euler's free fall), a listed force (Stokes drag: the terminal
-// velocity), the body of a phase (Stokes drag: the same forces, tally and fault on one thread
+// velocity), a listed pair force (a linear cohesion: its pull at a gap, equal and opposite), the body of a phase (Stokes drag: the same forces, tally and fault on one thread
 // and on a team), and the observer in a set, by std::ref. Non-zero exit: a failure.
 #include <cmath>
 #include <cstdint>
@@ -14,6 +14,7 @@
 
 #include "brute_force_verlet.hpp"
 #include "contact_log.hpp"
+#include "linear_cohesion.hpp"
 #include "stokes_drag.hpp"
 #include "stokes_drag_force.hpp"
 #include "symplectic_euler.hpp"
@@ -110,6 +111,33 @@ int main() {
     const real tau = fall.particles().mass[0] / (6 * pi * 0.1 * 5e-4);
     fall.run(static_cast<std::int64_t>(40 * tau / fall.dt()));
     check(std::abs(fall.particles().velocity[0].z() / (-9.8 * tau) - 1) < 1e-9, "stokes_drag_force: the terminal velocity");
+  }
+
+  // The listed pair force: two spheres 50 um apart, 5 mm above the floor, pull each other with
+  // F_c (1 - gap / range), equal and opposite, and are pulled into contact as they fall.
+  {
+    using cohesive_scene = scene<hertz_mindlin, floor_t, periodic_xy, verlet_list, velocity_verlet, body_forces<>,
+                                 pair_forces<linear_cohesion>>;
+    static_assert(!simulation<cohesive_scene>::can_skip_free_flight);
+    const std::vector<material> mats{material{}, material{}};
+    periodic_xy box;
+    box.length = vec3(4.4e-3, 4e-3, 1);
+    particle_store<true> two;
+    two.add(vec3(1e-3, 2e-3, 5e-3), vec3::Zero(), 5e-4, 1000.0);
+    two.add(vec3(2.05e-3, 2e-3, 5e-3), vec3::Zero(), 5e-4, 1000.0);
+    simulation<cohesive_scene> pulled(two, material_pair_table<hertz_mindlin>(mats, convention::physical),
+                                      material_wall_table<hertz_mindlin>(mats, material{}, convention::physical),
+                                      floor_t{{wall_plane{0.0, +1}}, static_motion{}}, box, verlet_list(2e-4), run_settings{},
+                                      {}, {linear_cohesion{1e-4, 1e-4}});
+    const vec3 f0 = pulled.particles().force[0] - pulled.particles().mass[0] * pulled.settings().gravity;
+    check(std::abs(f0.x() / (1e-4 * (1 - 0.5)) - 1) < 1e-12 && f0.y() == 0 && f0.z() == 0, "linear_cohesion: F_c (1 - gap / range)");
+    check(pulled.particles().force[0].x() == -pulled.particles().force[1].x(), "linear_cohesion: equal and opposite");
+    bool touched = false;
+    for (int k = 0; k < 50 && !touched; ++k) {
+      pulled.run(100);
+      touched = pulled.pair_contacts() > 0;
+    }
+    check(touched, "linear_cohesion: pulled into contact");
   }
 
   // The wall motion: two superposed sines under the heap, on the skip engine with the audit on

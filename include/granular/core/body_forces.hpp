@@ -41,18 +41,25 @@ struct body_force_list<body_forces<F...>, P> : std::bool_constant<(BodyForce<F, 
 template <class L, class P>
 concept BodyForceList = detail::body_force_list<L, P>::value;
 
+namespace detail {
+/// Member<Scene> when the scene type names it, else Default (a scene type of one's own may
+/// name no force list).
+template <class Scene, class Default, template <class> class Member>
+struct member_or {
+  using type = Default;
+};
+template <class Scene, class Default, template <class> class Member>
+  requires requires { typename Member<Scene>; }
+struct member_or<Scene, Default, Member> {
+  using type = Member<Scene>;
+};
+template <class Scene>
+using forces_member = typename Scene::forces;
+} // namespace detail
+
 /// A scene's force list: Scene::forces, or none for a scene type that names none.
 template <class Scene>
-struct forces_of {
-  using type = body_forces<>;
-};
-template <class Scene>
-  requires requires { typename Scene::forces; }
-struct forces_of<Scene> {
-  using type = typename Scene::forces;
-};
-template <class Scene>
-using forces_of_t = typename forces_of<Scene>::type;
+using forces_of_t = typename detail::member_or<Scene, body_forces<>, detail::forces_member>::type;
 
 namespace detail {
 /// The first force of the list that is not ContactOnlyForce (void when none).

@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <vector>
 
+#include <granular/core/body_forces.hpp>
 #include <granular/core/concepts.hpp>
 #include <granular/core/errors.hpp>
 #include <granular/core/type_name.hpp>
@@ -87,18 +88,14 @@ concept PairForceList = detail::pair_force_list<L, P>::value;
 template <class L>
 concept PairForcesOnlyInContact = detail::pair_forces_contact_only<L>::value;
 
+namespace detail {
+template <class Scene>
+using pair_forces_member = typename Scene::pair_forces;
+} // namespace detail
+
 /// A scene's pair forces: Scene::pair_forces, or none for a scene type that names none.
 template <class Scene>
-struct pair_forces_of {
-  using type = pair_forces<>;
-};
-template <class Scene>
-  requires requires { typename Scene::pair_forces; }
-struct pair_forces_of<Scene> {
-  using type = typename Scene::pair_forces;
-};
-template <class Scene>
-using pair_forces_of_t = typename pair_forces_of<Scene>::type;
+using pair_forces_of_t = typename detail::member_or<Scene, pair_forces<>, detail::pair_forces_member>::type;
 
 namespace detail {
 template <class... F>
