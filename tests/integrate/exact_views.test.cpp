@@ -208,6 +208,9 @@ TEST_CASE("exact views: pairs() on the skip engine after a plain run(), and acro
   const auto on_step = shaken_mixture::restored(skip, gas(), run_settings{});
   real worst = 0;
   CHECK(same_pairs(after, check_pairs(on_step), worst));
+  // And loaded on the skip engine, before its first run: the rows of the checkpoint.
+  const auto reloaded = shaken_mixture::restored(skip, gas(), skipping);
+  CHECK(same_pairs(after, check_pairs(reloaded), worst));
   CHECK(worst == 0);
   CHECK(before.size() > 0);
 }

@@ -77,6 +77,9 @@ template <class L>
 struct pair_forces_contact_only : std::false_type {};
 template <class... F>
 struct pair_forces_contact_only<pair_forces<F...>> : std::bool_constant<(ContactOnlyForce<F> && ...)> {};
+
+template <class Scene>
+using pair_forces_member = typename Scene::pair_forces;
 } // namespace detail
 
 /// A pair_forces<F...> list whose every force is a PairForce for particles P.
@@ -87,11 +90,6 @@ concept PairForceList = detail::pair_force_list<L, P>::value;
 /// PairForce does (the skip engine needs this, integrate/skip_eligibility.hpp).
 template <class L>
 concept PairForcesOnlyInContact = detail::pair_forces_contact_only<L>::value;
-
-namespace detail {
-template <class Scene>
-using pair_forces_member = typename Scene::pair_forces;
-} // namespace detail
 
 /// A scene's pair forces: Scene::pair_forces, or none for a scene type that names none.
 template <class Scene>
