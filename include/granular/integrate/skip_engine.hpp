@@ -175,6 +175,8 @@ private:
   void reset_scratch(std::size_t n) {
     touched_at_.assign(n, -1);
     turn_.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!ff_.awake(i)) turn_[i] = asleep_turn;
     clearance_.assign(n, {});
   }
   void reserve_slot() { slots_.resize(1); }
@@ -195,6 +197,7 @@ private:
     s.p.force[i] = s.p.mass[i] * s.s.gravity;
     s.p.rotation.torque[i].setZero();
     ff_.wake(i);
+    turn_[i] = -1;
     clearance_[i].valid = false;
   }
 
@@ -312,57 +315,88 @@ private:
   /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
   /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
   void pair_pass(state_type& s) {
-    using pass = granular::pair_pass<typename Scene::law>;
-    auto& rows = rows_;
     const std::int64_t n = s.n;
-    const real t = s.time(), G = s.s.gravity.norm();
-    const vec3& g = s.s.gravity;
+    const real G = s.s.gravity.norm();
     pair_tally tally;
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
       turn_[i] = n;
-      const vec3 xi = s.p.position[i];
-      const real ri = s.p.radius[i];
       auto& cl = clearance_[i];
-      bool clear = false;
       if (cl.valid && s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
-        clear = (xi - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap;
-      }
-      real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
-      for (const auto& [k, j] : rows.row(i)) {
-        if (turn_[j] == n) continue; // checked at j's turn
-        const bool sleeper = !ff_.awake(j);
-        if (sleeper && clear) continue;
-        vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
-        s.boundary.minimum_image(d);
-        const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
-        if (r2 < rs * rs) [[unlikely]] {
-          if (sleeper) {
-            wake(s, j, n, true);
-            ++ff_.counters.wakes_by_contact;
-          }
-          if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
-          const index_t lo = std::min(i, j), hi = std::max(i, j);
-          const auto c = pass::evaluate(s.p, s.pair_params, rows, lo, hi, k, d, r2, s.s.dt);
-          pass::apply(s.p, c);
-          touched_at_[lo] = touched_at_[hi] = n;
-          ++tally.contacts;
-          tally.worst.add(c.i, c.j, c.c.delta, std::min(ri, s.p.radius[j]));
-        } else {
-          if (rows.touching(k)) [[unlikely]] rows.forget(k);
-          if (sleeper) {
-            gap = std::min(gap, std::sqrt(r2) - rs);
-            speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
-          }
+        if ((s.p.position[i] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
+          check_awake_partners(s, i, tally);
+          continue;
         }
       }
-      if (!clear) // margin: 1e-9 of the contact distance against rounding
-        cl = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+      check_all_partners(s, i, tally);
     }
     slots_[0].pairs = tally;
     s.timer.lap(s.profile.pairs);
+  }
+
+  /// Awake sphere i's turn while its clearance holds: its awake partners whose turn is still to
+  /// come (one test of turn_ skips the others and the sleepers).
+  void check_awake_partners(state_type& s, index_t i, pair_tally& tally) {
+    const std::int64_t n = s.n;
+    const vec3 xi = s.p.position[i];
+    const real ri = s.p.radius[i];
+    for (const auto& [k, j] : rows_.row(i)) {
+      if (turn_[j] >= n) continue; // checked at j's turn, or asleep
+      vec3 d = xi - s.p.position[j];
+      s.boundary.minimum_image(d);
+      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+      if (r2 < rs * rs) [[unlikely]] touch(s, i, j, k, d, r2, tally);
+      else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+    }
+  }
+
+  /// Awake sphere i's turn without a clearance: every partner whose turn is still to come, a
+  /// sleeper at its flight's position (woken when it touches); the clearance is taken anew.
+  void check_all_partners(state_type& s, index_t i, pair_tally& tally) {
+    const std::int64_t n = s.n;
+    const real t = s.time();
+    const vec3& g = s.s.gravity;
+    const vec3 xi = s.p.position[i];
+    const real ri = s.p.radius[i];
+    real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
+    for (const auto& [k, j] : rows_.row(i)) {
+      const std::int64_t turn = turn_[j];
+      if (turn == n) continue; // checked at j's turn
+      const bool sleeper = turn == asleep_turn;
+      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
+      s.boundary.minimum_image(d);
+      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+      if (r2 < rs * rs) [[unlikely]] {
+        if (sleeper) {
+          wake(s, j, n, true);
+          ++ff_.counters.wakes_by_contact;
+        }
+        touch(s, i, j, k, d, r2, tally);
+      } else {
+        if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+        if (sleeper) {
+          gap = std::min(gap, std::sqrt(r2) - rs);
+          speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
+        }
+      }
+    }
+    // margin: 1e-9 of the contact distance against rounding
+    clearance_[i] = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+  }
+
+  /// The contact of awake spheres i and j (d = x_i - x_j, r2 = |d|^2), evaluated in the pair's
+  /// own order and added to both.
+  void touch(state_type& s, index_t i, index_t j, index_t k, vec3 d, real r2, pair_tally& tally) {
+    using pass = granular::pair_pass<typename Scene::law>;
+    if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
+    const index_t lo = std::min(i, j), hi = std::max(i, j);
+    const auto c = pass::evaluate(s.p, s.pair_params, rows_, lo, hi, k, d, r2, s.s.dt);
+    pass::apply(s.p, c);
+    touched_at_[lo] = touched_at_[hi] = s.n;
+    ++tally.contacts;
+    tally.worst.add(c.i, c.j, c.c.delta, std::min(s.p.radius[i], s.p.radius[j]));
   }
 
   /// Walks the awake list; a sphere that falls asleep leaves its place to the last one, which
@@ -398,6 +432,7 @@ private:
       return false;
     }
     ff_.sleep(i, f, wall < last ? wall : no_contact_step);
+    turn_[i] = asleep_turn;
     if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
     ff_.schedule(skin, wake_reason::skin, i);
     for (const auto& [k, e] : pending) {
@@ -484,6 +519,10 @@ private:
 
   free_flight_schedule ff_; ///< sleep states and events
   rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
+  /// turn_[i]: the step of awake sphere i's last turn in the pair pass, or asleep_turn while it
+  /// sleeps, so that one load tells the pair pass both whether a partner had its turn and
+  /// whether it sleeps.
+  static constexpr std::int64_t asleep_turn = std::numeric_limits<std::int64_t>::max();
   // The step of each sphere's last contact and pair-pass turn, clearances, scratch.
   std::vector<std::int64_t> touched_at_, turn_;
   std::vector<free_flight_clearance> clearance_;
