@@ -72,6 +72,13 @@ struct free_flight {
   }
 };
 
+/// A flight with its rounding bound over the window of one prediction
+/// (free_flight::rounding_bound(t_now, t_horizon, g)).
+struct bounded_flight {
+  const free_flight& flight;
+  real bound;
+};
+
 /// The flight bounds of a wall motion (FlightBoundedMotion: the motion's own members), as the
 /// wall search reads them.
 template <FlightBoundedMotion Motion>
@@ -130,15 +137,16 @@ namespace detail {
 /// cancellation-free form above; false when there is none now or later (apart and at rest,
 /// closest approach beyond s, or receding).
 inline bool contact_window(const vec3& d0, const vec3& u, real s, real& lo, real& hi) {
-  const real A = u.squaredNorm(), B = d0.dot(u), C = (d0.norm() - s) * (d0.norm() + s);
+  const real A = u.squaredNorm(), B = d0.dot(u);
   lo = hi = 0;
   if (A == 0) {
-    if (!(C < 0)) return false; // no relative motion, apart
+    if (!((d0.norm() - s) * (d0.norm() + s) < 0)) return false; // no relative motion, apart
     hi = std::numeric_limits<real>::infinity();
     return true;
   }
   const real disc = A * (s * s) - d0.cross(u).squaredNorm();
-  if (!(disc >= 0)) return false; // closest approach beyond s
+  if (!(disc >= 0)) return false; // closest approach beyond s (most pairs: C is not needed)
+  const real C = (d0.norm() - s) * (d0.norm() + s);
   const real q = -(B + std::copysign(std::sqrt(disc), B));
   if (q != 0) { // q = 0: B = 0 and disc = 0, tangent at tau = 0
     const real r1 = q / A, r2 = C / q;
@@ -174,6 +182,18 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
                                      real dt, real t_origin, std::int64_t n_now, std::int64_t n_horizon,
                                      const Boundary& boundary) {
   if (n_horizon <= n_now) return no_contact_step;
+  const real bound = a.rounding_bound(flight_step_time(t_origin, n_now, dt), flight_step_time(t_origin, n_horizon, dt), g);
+  return first_pair_contact_step(bounded_flight{a, bound}, b, sum_of_radii, g, dt, t_origin, n_now, n_horizon, boundary);
+}
+
+/// The same, with a's rounding bound over [t_{n_now}, t_{n_horizon}] given (a sphere predicted
+/// against each of its partners at one step computes it once): the same answer.
+template <class Boundary>
+std::int64_t first_pair_contact_step(const bounded_flight& bounded, const free_flight& b, real sum_of_radii,
+                                     const vec3& g, real dt, real t_origin, std::int64_t n_now,
+                                     std::int64_t n_horizon, const Boundary& boundary) {
+  if (n_horizon <= n_now) return no_contact_step;
+  const free_flight& a = bounded.flight;
   const real t_now = flight_step_time(t_origin, n_now, dt);
   const real t_end = flight_step_time(t_origin, n_horizon, dt);
   vec3 d0 = a.position(t_now, g) - b.position(t_now, g);
@@ -183,7 +203,7 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
   real box = 0;
   for (int k = 0; k < 3; ++k)
     if (Boundary::is_periodic(k)) box = std::max(box, boundary.length[k]);
-  const real scale = a.rounding_bound(t_now, t_end, g) + b.rounding_bound(t_now, t_end, g) + box;
+  const real scale = bounded.bound + b.rounding_bound(t_now, t_end, g) + box;
   const real s = sum_of_radii * (1 + flight_relative_margin) +
                  flight_rounding_ulps * std::numeric_limits<real>::epsilon() * scale;
   const real s2 = s * s;
@@ -195,7 +215,12 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
     if (!Boundary::is_periodic(k) || u[k] == 0) continue;
     const real travel = 0.5 * boundary.length[k] - s;
     if (!(travel > 0)) return n_now + 1;
-    const real steps = std::floor(travel / (std::abs(u[k]) * dt));
+    // Most pairs travel far less than L/2 in the window: travel > p span (1 + 1e-9), p = |u_k| dt,
+    // puts travel / p above span despite the rounding, so floor(travel / p) >= span and the
+    // division is not needed (the answer is the same).
+    const real per_step = std::abs(u[k]) * dt;
+    if (travel > per_step * static_cast<real>(last - n_now) * (1 + 1e-9)) continue;
+    const real steps = std::floor(travel / per_step);
     if (steps < static_cast<real>(last - n_now)) {
       last = n_now + static_cast<std::int64_t>(steps);
       clipped = true;

@@ -230,9 +230,10 @@ private:
       if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
       ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
     }
+    const bounded_flight fb = bounded(s, f, last);
     for (const auto& [k, j] : rows_.row(i)) {
       if (ff_.awake(j) || rows_.mark(k) > n + refresh_horizon) continue;
-      const auto e = pair_contact(s, i, f, j, last);
+      const auto e = pair_contact(s, i, fb, j, last);
       rows_.set_mark(k, std::min(e, last));
       if (e < last) {
         ff_.schedule(e, wake_reason::pair, i);
@@ -287,7 +288,11 @@ private:
     return std::min(last, first_skin_exit_step(f, rows_.reference(i), 0.5 * rows_.skin(), s.s.gravity, s.s.dt,
                                                s.s.t0, s.n, last));
   }
-  std::int64_t pair_contact(const state_type& s, index_t i, const free_flight& f, index_t j, std::int64_t last) const {
+  /// Flight f of sphere i with its rounding bound up to step `last`, for its pair predictions.
+  static bounded_flight bounded(const state_type& s, const free_flight& f, std::int64_t last) {
+    return {f, f.rounding_bound(flight_step_time(s.s.t0, s.n, s.s.dt), flight_step_time(s.s.t0, last, s.s.dt), s.s.gravity)};
+  }
+  std::int64_t pair_contact(const state_type& s, index_t i, const bounded_flight& f, index_t j, std::int64_t last) const {
     return first_pair_contact_step(f, ff_.flight(j), s.p.radius[i] + s.p.radius[j], s.s.gravity, s.s.dt, s.s.t0,
                                    s.n, last, s.boundary);
   }
@@ -421,9 +426,10 @@ private:
     std::int64_t first = std::min(wall, skin);
     auto& pending = pending_;
     pending.clear();
+    const bounded_flight fb = bounded(s, f, last);
     for (const auto& [k, j] : rows_.row(i)) {
       if (ff_.awake(j)) continue;
-      const auto e = pair_contact(s, i, f, j, last);
+      const auto e = pair_contact(s, i, fb, j, last);
       first = std::min(first, e);
       pending.emplace_back(k, std::min(e, last));
     }
