@@ -19,11 +19,14 @@
 // hence deterministic. The references are binned in one grid per size class (up to four
 // distinct radii; more share one grid), each with cells at least 2 R_class + skin wide,
 // wrapped on the periodic axes and clamped on the open ones: a small sphere among large ones
-// scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120).
+// scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120). The cells of a
+// grid lie in one block with the same room each, so a query reads neighbouring cells from one
+// array (a cell of its own heap block cost a cache miss per cell visited).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -104,7 +107,7 @@ public:
       erase(i);
       insert(i, c);
     } else {
-      grids_[class_of_[i]].cells[c][slot_[i]].reference = x;
+      grids_[class_of_[i]].cells.at(c, slot_[i]).reference = x;
     }
     auto& row = rows_[i];
     std::size_t kept = 0;
@@ -130,11 +133,11 @@ public:
     a.put(std::uint64_t{grids_.size()});
     for (const auto& g : grids_) {
       a.put(g.axes); a.put(g.radius);
-      a.put(std::uint64_t{g.cells.size()}); // the spheres of each cell (the references are ref_)
+      a.put(std::uint64_t{g.cells.cells()}); // the spheres of each cell (the references are ref_)
       std::vector<index_t> spheres;
-      for (const auto& cell : g.cells) {
+      for (std::size_t c = 0; c < g.cells.cells(); ++c) {
         spheres.clear();
-        for (const cell_entry& e : cell) spheres.push_back(e.sphere);
+        for (const cell_entry& e : g.cells[c]) spheres.push_back(e.sphere);
         a.put(spheres);
       }
     }
@@ -151,14 +154,16 @@ public:
       a.get(g.axes); a.get(g.radius);
       std::vector<std::vector<index_t>> spheres;
       get_nested(a, spheres);
-      g.cells.assign(spheres.size(), {});
+      g.cells.assign(spheres.size());
       for (std::size_t c = 0; c < spheres.size(); ++c)
-        for (const index_t j : spheres[c]) g.cells[c].push_back({ref_[j], j});
+        for (const index_t j : spheres[c]) g.cells.push(c, {ref_[j], j});
     }
     slot_.assign(ref_.size(), 0);
     for (const auto& g : grids_)
-      for (const auto& cell : g.cells)
+      for (std::size_t c = 0; c < g.cells.cells(); ++c) {
+        const auto cell = g.cells[c];
         for (std::size_t m = 0; m < cell.size(); ++m) slot_[cell[m].sphere] = static_cast<index_t>(m);
+      }
   }
 
   std::size_t memory_bytes() const {
@@ -167,8 +172,7 @@ public:
                     mark_.capacity() * sizeof(std::int64_t) +
                     hist_.capacity() * sizeof(History) + class_of_.capacity();
     for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
-    for (const auto& g : grids_)
-      for (const auto& c : g.cells) b += c.capacity() * sizeof(cell_entry) + sizeof(c);
+    for (const auto& g : grids_) b += g.cells.memory_bytes();
     return b;
   }
 
@@ -202,11 +206,50 @@ private:
     vec3 reference;
     index_t sphere;
   };
+  /// The cells of a grid in one block, each with room for the same number of entries (doubled
+  /// for all when one overflows), so that a query reads neighbouring cells from one array
+  /// instead of one heap block each. A cell keeps the order of a vector: push appends, and
+  /// erase moves the last entry into the hole.
+  struct cell_block {
+    std::vector<cell_entry> entries; ///< cell c's entries at [c room, c room + size[c])
+    std::vector<index_t> size;
+    std::size_t room = 4;
+    void assign(std::size_t cells) {
+      size.assign(cells, 0);
+      entries.assign(cells * room, {});
+    }
+    std::size_t cells() const { return size.size(); }
+    std::span<const cell_entry> operator[](std::size_t c) const { return {entries.data() + c * room, size[c]}; }
+    cell_entry& at(std::size_t c, index_t m) { return entries[c * room + m]; }
+    /// Appends e to cell c; returns its slot.
+    index_t push(std::size_t c, const cell_entry& e) {
+      if (size[c] == room) widen();
+      entries[c * room + size[c]] = e;
+      return size[c]++;
+    }
+    /// Removes the entry of slot m from cell c (the last one takes its place); returns the
+    /// entry that moved.
+    cell_entry erase(std::size_t c, index_t m) {
+      const cell_entry last = entries[c * room + --size[c]];
+      entries[c * room + m] = last;
+      return last;
+    }
+    std::size_t memory_bytes() const { return entries.capacity() * sizeof(cell_entry) + size.capacity() * sizeof(index_t); }
+
+  private:
+    void widen() {
+      std::vector<cell_entry> wider(entries.size() * 2);
+      for (std::size_t c = 0; c < size.size(); ++c)
+        std::copy_n(entries.begin() + static_cast<std::ptrdiff_t>(c * room), size[c], wider.begin() + static_cast<std::ptrdiff_t>(2 * c * room));
+      entries.swap(wider);
+      room *= 2;
+    }
+  };
   /// The references of one size class binned in cells at least 2 R + skin wide.
   struct grid {
     std::array<grid_axis, 3> axes{};
     real radius = 0; ///< the class's largest radius
-    std::vector<std::vector<cell_entry>> cells;
+    cell_block cells;
     std::size_t flat(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
       return (static_cast<std::size_t>(cz) * axes[1].count + cy) * axes[0].count + cx;
     }
@@ -246,7 +289,7 @@ private:
         ax.origin = lo;
         ax.width = ax.count > 1 ? extent / ax.count : min_width;
       }
-      g.cells.assign(static_cast<std::size_t>(g.axes[0].count) * g.axes[1].count * g.axes[2].count, {});
+      g.cells.assign(static_cast<std::size_t>(g.axes[0].count) * g.axes[1].count * g.axes[2].count);
     }
   }
 
@@ -308,17 +351,12 @@ private:
   }
 
   void insert(index_t i, std::size_t c) {
-    auto& cell = grids_[class_of_[i]].cells[c];
     cell_of_[i] = static_cast<index_t>(c);
-    slot_[i] = static_cast<index_t>(cell.size());
-    cell.push_back({ref_[i], i});
+    slot_[i] = grids_[class_of_[i]].cells.push(c, {ref_[i], i});
   }
   void erase(index_t i) {
-    auto& cell = grids_[class_of_[i]].cells[cell_of_[i]];
-    const cell_entry last = cell.back();
-    cell[slot_[i]] = last;
-    slot_[last.sphere] = slot_[i];
-    cell.pop_back();
+    const cell_entry moved = grids_[class_of_[i]].cells.erase(cell_of_[i], slot_[i]);
+    slot_[moved.sphere] = slot_[i];
   }
 
   template <class Archive, class T>
