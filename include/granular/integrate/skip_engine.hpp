@@ -178,6 +178,8 @@ private:
     for (std::size_t i = 0; i < n; ++i)
       if (!ff_.awake(i)) turn_[i] = asleep_turn;
     clearance_.assign(n, {});
+    awake_partners_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) awake_partners_[i] = count_awake_partners(static_cast<index_t>(i));
   }
   void reserve_slot() { slots_.resize(1); }
 
@@ -198,6 +200,8 @@ private:
     s.p.rotation.torque[i].setZero();
     ff_.wake(i);
     turn_[i] = -1;
+    for (const auto& e : rows_.row(i)) ++awake_partners_[e.partner];
+    awake_partners_[i] = count_awake_partners(i);
     clearance_[i].valid = false;
   }
 
@@ -271,7 +275,10 @@ private:
       }
       s.boundary.wrap(x);
       clearance_[i].valid = false;
+      for (const auto& e : rows_.row(i)) --awake_partners_[e.partner]; // i leaves its old partners' counts
       rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { clearance_[j].valid = false; });
+      for (const auto& e : rows_.row(i)) ++awake_partners_[e.partner]; // and joins its new ones'
+      awake_partners_[i] = count_awake_partners(i);
       ++ff_.counters.row_refreshes;
     }
     if (s.n % s.s.check_interval == 0) {
@@ -342,19 +349,36 @@ private:
   }
 
   /// Awake sphere i's turn while its clearance holds: its awake partners whose turn is still to
-  /// come (one test of turn_ skips the others and the sleepers).
+  /// come. The walk ends at the last of its awake partners (it knows how many it has).
   void check_awake_partners(state_type& s, index_t i, pair_tally& tally) {
     const std::int64_t n = s.n;
+    std::int32_t left = awake_partners_[i];
+    if (left == 0) return;
     const vec3 xi = s.p.position[i];
     const real ri = s.p.radius[i];
     for (const auto& [k, j] : rows_.row(i)) {
-      if (turn_[j] >= n) continue; // checked at j's turn, or asleep
+      const std::int64_t turn = turn_[j];
+      if (turn == asleep_turn) continue;
+      if (turn == n) { // checked at j's turn
+        if (--left == 0) return;
+        continue;
+      }
+      --left;
       vec3 d = xi - s.p.position[j];
       s.boundary.minimum_image(d);
       const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
       if (r2 < rs * rs) [[unlikely]] touch(s, i, j, k, d, r2, tally);
       else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+      if (left == 0) return;
     }
+  }
+
+  /// The awake spheres among i's partners (awake_partners_[i], kept for awake spheres: a
+  /// sleeper's count is taken afresh when it wakes).
+  std::int32_t count_awake_partners(index_t i) const {
+    std::int32_t c = 0;
+    for (const auto& e : rows_.row(i)) c += ff_.awake(e.partner) ? 1 : 0;
+    return c;
   }
 
   /// Awake sphere i's turn without a clearance: every partner whose turn is still to come, a
@@ -447,7 +471,10 @@ private:
       ff_.schedule(e, wake_reason::pair, rows_.other(k, i));
       ff_.schedule(e, wake_reason::pair, i);
     }
-    for (const auto& [k, j] : rows_.row(i)) clearance_[j].valid = false; // a new flight near them
+    for (const auto& [k, j] : rows_.row(i)) {
+      clearance_[j].valid = false; // a new flight near them
+      --awake_partners_[j];
+    }
     return true;
   }
 
@@ -477,6 +504,9 @@ private:
         touching |= d.squaredNorm() < rs * rs;
       }
       c.audit_missed += touching;
+    }
+    for (const index_t i : ff_.awake_list()) { // a wrong count of awake partners could skip a contact
+      c.audit_missed += awake_partners_[i] != count_awake_partners(i);
     }
     if (n <= audit_every_pair_max) {
       auto& x = audit_positions_;
@@ -532,6 +562,7 @@ private:
   // The step of each sphere's last contact and pair-pass turn, clearances, scratch.
   std::vector<std::int64_t> touched_at_, turn_;
   std::vector<free_flight_clearance> clearance_;
+  std::vector<std::int32_t> awake_partners_; ///< per awake sphere, its awake partners
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
