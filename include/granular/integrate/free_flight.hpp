@@ -58,11 +58,13 @@ struct free_flight {
   vec3 spin(real) const { return w0; }
 
   /// An upper bound of rounding_scale(t) for both t = t_a and t = t_b, in one evaluation.
-  real rounding_bound(real t_a, real t_b, const vec3& g) const {
+  /// (The largest of three magnitudes is exact in any order: written out, it stays inline.)
+  [[gnu::always_inline]] real rounding_bound(real t_a, real t_b, const vec3& g) const {
     const real s = std::max(std::abs(t_a - t0), std::abs(t_b - t0)), t = std::max(std::abs(t_a), std::abs(t_b));
-    const real v = v0.cwiseAbs().maxCoeff(), a = g.cwiseAbs().maxCoeff();
-    return x0.cwiseAbs().maxCoeff() + s * v + 0.5 * s * s * a + t * (v + s * a);
+    const real v = largest_magnitude(v0), a = largest_magnitude(g);
+    return largest_magnitude(x0) + s * v + 0.5 * s * s * a + t * (v + s * a);
   }
+  static real largest_magnitude(const vec3& x) { return std::max(std::max(std::abs(x[0]), std::abs(x[1])), std::abs(x[2])); }
 
   /// Magnitude of the terms that round in position(t) (the rounding is a few eps of it).
   real rounding_scale(real t, const vec3& g) const {
