@@ -69,8 +69,8 @@ struct free_flight {
   /// Magnitude of the terms that round in position(t) (the rounding is a few eps of it).
   real rounding_scale(real t, const vec3& g) const {
     const real s = std::abs(t - t0);
-    return x0.cwiseAbs().maxCoeff() + s * v0.cwiseAbs().maxCoeff() + 0.5 * s * s * g.cwiseAbs().maxCoeff() +
-           std::abs(t) * velocity(t, g).cwiseAbs().maxCoeff();
+    return largest_magnitude(x0) + s * largest_magnitude(v0) + 0.5 * s * s * largest_magnitude(g) +
+           std::abs(t) * largest_magnitude(velocity(t, g));
   }
 };
 
@@ -336,7 +336,7 @@ inline std::int64_t first_skin_exit_step(const free_flight& f, const vec3& refer
   if (n_horizon <= n_now) return no_contact_step;
   const real eps = std::numeric_limits<real>::epsilon();
   const real G = g.norm();
-  const real ref_scale = reference_position.cwiseAbs().maxCoeff();
+  const real ref_scale = free_flight::largest_magnitude(reference_position);
   std::int64_t n = n_now;
   while (true) {
     const real t = flight_step_time(t_origin, n, dt);
