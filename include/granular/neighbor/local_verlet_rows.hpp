@@ -21,7 +21,8 @@
 // wrapped on the periodic axes and clamped on the open ones: a small sphere among large ones
 // scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120). The cells of a
 // grid lie in one block with the same room each, so a query reads neighbouring cells from one
-// array (a cell of its own heap block cost a cache miss per cell visited).
+// array (a cell of its own heap block cost a cache miss per cell visited), and skips a cell
+// whose nearest point is out of range.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -100,7 +101,7 @@ public:
   /// Sphere i (now at x, wrapped) takes x as its reference; its row loses the pairs out of
   /// range that do not touch and gains those in range. on_new(k, j) for each new pair.
   template <class Particles, class Boundary, class OnNew>
-  void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x, OnNew&& on_new) {
+  [[gnu::noinline]] void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x, OnNew&& on_new) {
     ref_[i] = x;
     const std::size_t c = grids_[class_of_[i]].cell_index(x);
     if (c != cell_of_[i]) {
@@ -185,6 +186,23 @@ private:
       const auto c = static_cast<std::int64_t>(std::floor((x - origin) / width));
       if (periodic) return static_cast<std::int32_t>(((c % count) + count) % count);
       return static_cast<std::int32_t>(std::clamp<std::int64_t>(c, 0, count - 1));
+    }
+    /// A lower bound of |x - y| for every y binned in cell e (the nearest image on a periodic
+    /// axis, whose cells and x lie within [origin, origin + L]; an end cell of an open axis
+    /// reaches to infinity), less 1e-7 of a width against the rounding of the binning and of
+    /// the box length (~1e-16 of it). Zero for a NaN x.
+    real gap(real x, std::int32_t e) const {
+      real g;
+      if (periodic) {
+        const real L = width * count;
+        real dc = std::abs(x - (origin + (static_cast<real>(e) + 0.5) * width));
+        if (dc > 0.5 * L) dc = L - dc;
+        g = dc - 0.5 * width;
+      } else {
+        const real lo = origin + static_cast<real>(e) * width, hi = lo + width;
+        g = std::max(e > 0 ? lo - x : real(0), e < count - 1 ? x - hi : real(0));
+      }
+      return std::max<real>(0, g - 1e-7 * width);
     }
     /// The distinct cells within `reach` of c (wrapped or clamped), in increasing offset.
     std::size_t around(std::int32_t c, std::int32_t reach, std::array<std::int32_t, 9>& out) const {
@@ -310,13 +328,23 @@ private:
       const real range = ri + g.radius + skin_, range2 = range * range;
       std::array<std::array<std::int32_t, 9>, 3> c{};
       std::array<std::size_t, 3> m{};
+      std::array<std::array<real, 9>, 3> gap2{}; // per listed cell, a lower bound of the squared distance along the axis
       for (std::size_t a = 0; a < 3; ++a) {
         const auto reach = static_cast<std::int32_t>(std::ceil(range / g.axes[a].width)); // <= 4 (make_grids)
         m[a] = g.axes[a].around(g.axes[a].cell(x[a]), reach, c[a]);
+        for (std::size_t q = 0; q < m[a]; ++q) {
+          const real gq = g.axes[a].gap(x[a], c[a][q]);
+          gap2[a][q] = gq * gq;
+        }
       }
+      // A cell whose nearest point lies out of range holds no candidate in range: it is not read
+      // (the candidates read, and their order, are those of reading every cell).
       for (std::size_t az = 0; az < m[2]; ++az)
-        for (std::size_t ay = 0; ay < m[1]; ++ay)
-          for (std::size_t ax = 0; ax < m[0]; ++ax)
+        for (std::size_t ay = 0; ay < m[1]; ++ay) {
+          const real gyz = gap2[2][az] + gap2[1][ay];
+          if (!(gyz < range2)) continue;
+          for (std::size_t ax = 0; ax < m[0]; ++ax) {
+            if (!(gyz + gap2[0][ax] < range2)) continue;
             for (const cell_entry& e : g.cells[g.flat(c[0][ax], c[1][ay], c[2][az])]) {
               if (e.sphere == i) continue;
               vec3 d = x - e.reference;
@@ -327,6 +355,8 @@ private:
               const real s = ri + p.radius[j] + skin_; // as in_range
               if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
             }
+          }
+        }
     }
   }
 
