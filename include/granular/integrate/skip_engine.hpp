@@ -177,9 +177,8 @@ private:
     turn_.assign(n, -1);
     for (std::size_t i = 0; i < n; ++i)
       if (!ff_.awake(i)) turn_[i] = asleep_turn;
-    clearance_.assign(n, {});
-    awake_partners_.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i) awake_partners_[i] = count_awake_partners(static_cast<index_t>(i));
+    scratch_.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) scratch_[i].awake_partners = count_awake_partners(static_cast<index_t>(i));
   }
   void reserve_slot() { slots_.resize(1); }
 
@@ -200,9 +199,9 @@ private:
     s.p.rotation.torque[i].setZero();
     ff_.wake(i);
     turn_[i] = -1;
-    for (const auto& e : rows_.row(i)) ++awake_partners_[e.partner];
-    awake_partners_[i] = count_awake_partners(i);
-    clearance_[i].valid = false;
+    for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners;
+    scratch_[i].awake_partners = count_awake_partners(i);
+    scratch_[i].clearance.valid = false;
   }
 
   /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
@@ -215,7 +214,7 @@ private:
     s.boundary.wrap(w);
     ff_.shift(i, w - x);
     const auto& f = ff_.flight(i);
-    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { clearance_[j].valid = false; });
+    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
     ++ff_.counters.row_refreshes;
     if (!schedule_sleeper(s, i, f)) wake(s, i, s.n, close);
   }
@@ -274,11 +273,11 @@ private:
         return false;
       }
       s.boundary.wrap(x);
-      clearance_[i].valid = false;
-      for (const auto& e : rows_.row(i)) --awake_partners_[e.partner]; // i leaves its old partners' counts
-      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { clearance_[j].valid = false; });
-      for (const auto& e : rows_.row(i)) ++awake_partners_[e.partner]; // and joins its new ones'
-      awake_partners_[i] = count_awake_partners(i);
+      scratch_[i].clearance.valid = false;
+      for (const auto& e : rows_.row(i)) --scratch_[e.partner].awake_partners; // i leaves its old partners' counts
+      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
+      for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners; // and joins its new ones'
+      scratch_[i].awake_partners = count_awake_partners(i);
       ++ff_.counters.row_refreshes;
     }
     if (s.n % s.s.check_interval == 0) {
@@ -334,7 +333,7 @@ private:
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
       turn_[i] = n;
-      auto& cl = clearance_[i];
+      auto& cl = scratch_[i].clearance;
       if (cl.valid && s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
         if ((s.p.position[i] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
@@ -352,7 +351,7 @@ private:
   /// come. The walk ends at the last of its awake partners (it knows how many it has).
   void check_awake_partners(state_type& s, index_t i, pair_tally& tally) {
     const std::int64_t n = s.n;
-    std::int32_t left = awake_partners_[i];
+    std::int32_t left = scratch_[i].awake_partners;
     if (left == 0) return;
     const vec3 xi = s.p.position[i];
     const real ri = s.p.radius[i];
@@ -373,8 +372,7 @@ private:
     }
   }
 
-  /// The awake spheres among i's partners (awake_partners_[i], kept for awake spheres: a
-  /// sleeper's count is taken afresh when it wakes).
+  /// The awake spheres among i's partners (pair_scratch::awake_partners).
   std::int32_t count_awake_partners(index_t i) const {
     std::int32_t c = 0;
     for (const auto& e : rows_.row(i)) c += ff_.awake(e.partner) ? 1 : 0;
@@ -412,7 +410,7 @@ private:
       }
     }
     // margin: 1e-9 of the contact distance against rounding
-    clearance_[i] = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+    scratch_[i].clearance = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
   }
 
   /// The contact of awake spheres i and j (d = x_i - x_j, r2 = |d|^2), evaluated in the pair's
@@ -472,8 +470,8 @@ private:
       ff_.schedule(e, wake_reason::pair, i);
     }
     for (const auto& [k, j] : rows_.row(i)) {
-      clearance_[j].valid = false; // a new flight near them
-      --awake_partners_[j];
+      scratch_[j].clearance.valid = false; // a new flight near them
+      --scratch_[j].awake_partners;
     }
     return true;
   }
@@ -506,7 +504,7 @@ private:
       c.audit_missed += touching;
     }
     for (const index_t i : ff_.awake_list()) { // a wrong count of awake partners could skip a contact
-      c.audit_missed += awake_partners_[i] != count_awake_partners(i);
+      c.audit_missed += scratch_[i].awake_partners != count_awake_partners(i);
     }
     if (n <= audit_every_pair_max) {
       auto& x = audit_positions_;
@@ -559,10 +557,17 @@ private:
   /// sleeps, so that one load tells the pair pass both whether a partner had its turn and
   /// whether it sleeps.
   static constexpr std::int64_t asleep_turn = std::numeric_limits<std::int64_t>::max();
-  // The step of each sphere's last contact and pair-pass turn, clearances, scratch.
+  // The step of each sphere's last contact and pair-pass turn, scratch.
   std::vector<std::int64_t> touched_at_, turn_;
-  std::vector<free_flight_clearance> clearance_;
-  std::vector<std::int32_t> awake_partners_; ///< per awake sphere, its awake partners
+  /// What the pair pass reads of an awake sphere, in one cache line: its clearance and the
+  /// count of its awake partners (kept for the awake spheres; a sleeper's is taken afresh when
+  /// it wakes).
+  struct alignas(64) pair_scratch {
+    free_flight_clearance clearance;
+    std::int32_t awake_partners = 0;
+  };
+  static_assert(sizeof(pair_scratch) == 64);
+  std::vector<pair_scratch> scratch_;
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
