@@ -58,18 +58,27 @@ struct free_flight {
   vec3 spin(real) const { return w0; }
 
   /// An upper bound of rounding_scale(t) for both t = t_a and t = t_b, in one evaluation.
-  real rounding_bound(real t_a, real t_b, const vec3& g) const {
+  /// (The largest of three magnitudes is exact in any order: written out, it stays inline.)
+  [[gnu::always_inline]] real rounding_bound(real t_a, real t_b, const vec3& g) const {
     const real s = std::max(std::abs(t_a - t0), std::abs(t_b - t0)), t = std::max(std::abs(t_a), std::abs(t_b));
-    const real v = v0.cwiseAbs().maxCoeff(), a = g.cwiseAbs().maxCoeff();
-    return x0.cwiseAbs().maxCoeff() + s * v + 0.5 * s * s * a + t * (v + s * a);
+    const real v = largest_magnitude(v0), a = largest_magnitude(g);
+    return largest_magnitude(x0) + s * v + 0.5 * s * s * a + t * (v + s * a);
   }
+  static real largest_magnitude(const vec3& x) { return std::max(std::max(std::abs(x[0]), std::abs(x[1])), std::abs(x[2])); }
 
   /// Magnitude of the terms that round in position(t) (the rounding is a few eps of it).
   real rounding_scale(real t, const vec3& g) const {
     const real s = std::abs(t - t0);
-    return x0.cwiseAbs().maxCoeff() + s * v0.cwiseAbs().maxCoeff() + 0.5 * s * s * g.cwiseAbs().maxCoeff() +
-           std::abs(t) * velocity(t, g).cwiseAbs().maxCoeff();
+    return largest_magnitude(x0) + s * largest_magnitude(v0) + 0.5 * s * s * largest_magnitude(g) +
+           std::abs(t) * largest_magnitude(velocity(t, g));
   }
+};
+
+/// A flight with its rounding bound over the window of one prediction
+/// (free_flight::rounding_bound(t_now, t_horizon, g)).
+struct bounded_flight {
+  const free_flight& flight;
+  real bound;
 };
 
 /// The flight bounds of a wall motion (FlightBoundedMotion: the motion's own members), as the
@@ -130,15 +139,16 @@ namespace detail {
 /// cancellation-free form above; false when there is none now or later (apart and at rest,
 /// closest approach beyond s, or receding).
 inline bool contact_window(const vec3& d0, const vec3& u, real s, real& lo, real& hi) {
-  const real A = u.squaredNorm(), B = d0.dot(u), C = (d0.norm() - s) * (d0.norm() + s);
+  const real A = u.squaredNorm(), B = d0.dot(u);
   lo = hi = 0;
   if (A == 0) {
-    if (!(C < 0)) return false; // no relative motion, apart
+    if (!((d0.norm() - s) * (d0.norm() + s) < 0)) return false; // no relative motion, apart
     hi = std::numeric_limits<real>::infinity();
     return true;
   }
   const real disc = A * (s * s) - d0.cross(u).squaredNorm();
-  if (!(disc >= 0)) return false; // closest approach beyond s
+  if (!(disc >= 0)) return false; // closest approach beyond s (most pairs: C is not needed)
+  const real C = (d0.norm() - s) * (d0.norm() + s);
   const real q = -(B + std::copysign(std::sqrt(disc), B));
   if (q != 0) { // q = 0: B = 0 and disc = 0, tangent at tau = 0
     const real r1 = q / A, r2 = C / q;
@@ -174,6 +184,18 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
                                      real dt, real t_origin, std::int64_t n_now, std::int64_t n_horizon,
                                      const Boundary& boundary) {
   if (n_horizon <= n_now) return no_contact_step;
+  const real bound = a.rounding_bound(flight_step_time(t_origin, n_now, dt), flight_step_time(t_origin, n_horizon, dt), g);
+  return first_pair_contact_step(bounded_flight{a, bound}, b, sum_of_radii, g, dt, t_origin, n_now, n_horizon, boundary);
+}
+
+/// The same, with a's rounding bound over [t_{n_now}, t_{n_horizon}] given (a sphere predicted
+/// against each of its partners at one step computes it once): the same answer.
+template <class Boundary>
+std::int64_t first_pair_contact_step(const bounded_flight& bounded, const free_flight& b, real sum_of_radii,
+                                     const vec3& g, real dt, real t_origin, std::int64_t n_now,
+                                     std::int64_t n_horizon, const Boundary& boundary) {
+  if (n_horizon <= n_now) return no_contact_step;
+  const free_flight& a = bounded.flight;
   const real t_now = flight_step_time(t_origin, n_now, dt);
   const real t_end = flight_step_time(t_origin, n_horizon, dt);
   vec3 d0 = a.position(t_now, g) - b.position(t_now, g);
@@ -183,7 +205,7 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
   real box = 0;
   for (int k = 0; k < 3; ++k)
     if (Boundary::is_periodic(k)) box = std::max(box, boundary.length[k]);
-  const real scale = a.rounding_bound(t_now, t_end, g) + b.rounding_bound(t_now, t_end, g) + box;
+  const real scale = bounded.bound + b.rounding_bound(t_now, t_end, g) + box;
   const real s = sum_of_radii * (1 + flight_relative_margin) +
                  flight_rounding_ulps * std::numeric_limits<real>::epsilon() * scale;
   const real s2 = s * s;
@@ -195,7 +217,12 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
     if (!Boundary::is_periodic(k) || u[k] == 0) continue;
     const real travel = 0.5 * boundary.length[k] - s;
     if (!(travel > 0)) return n_now + 1;
-    const real steps = std::floor(travel / (std::abs(u[k]) * dt));
+    // Most pairs travel far less than L/2 in the window: travel > p span (1 + 1e-9), p = |u_k| dt,
+    // puts travel / p above span despite the rounding, so floor(travel / p) >= span and the
+    // division is not needed (the answer is the same).
+    const real per_step = std::abs(u[k]) * dt;
+    if (travel > per_step * static_cast<real>(last - n_now) * (1 + 1e-9)) continue;
+    const real steps = std::floor(travel / per_step);
     if (steps < static_cast<real>(last - n_now)) {
       last = n_now + static_cast<std::int64_t>(steps);
       clipped = true;
@@ -309,7 +336,7 @@ inline std::int64_t first_skin_exit_step(const free_flight& f, const vec3& refer
   if (n_horizon <= n_now) return no_contact_step;
   const real eps = std::numeric_limits<real>::epsilon();
   const real G = g.norm();
-  const real ref_scale = reference_position.cwiseAbs().maxCoeff();
+  const real ref_scale = free_flight::largest_magnitude(reference_position);
   std::int64_t n = n_now;
   while (true) {
     const real t = flight_step_time(t_origin, n, dt);

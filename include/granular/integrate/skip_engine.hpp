@@ -183,7 +183,10 @@ private:
   void reset_scratch(std::size_t n) {
     touched_at_.assign(n, -1);
     turn_.assign(n, -1);
-    clearance_.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i)
+      if (!ff_.awake(i)) turn_[i] = asleep_turn;
+    scratch_.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) scratch_[i].awake_partners = count_awake_partners(static_cast<index_t>(i));
   }
   void reserve_slot() { slots_.resize(1); }
 
@@ -203,7 +206,10 @@ private:
     s.p.force[i] = s.p.mass[i] * s.s.gravity;
     s.p.rotation.torque[i].setZero();
     ff_.wake(i);
-    clearance_[i].valid = false;
+    turn_[i] = -1;
+    for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners;
+    scratch_[i].awake_partners = count_awake_partners(i);
+    scratch_[i].clearance.valid = false;
   }
 
   /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
@@ -216,7 +222,7 @@ private:
     s.boundary.wrap(w);
     ff_.shift(i, w - x);
     const auto& f = ff_.flight(i);
-    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { clearance_[j].valid = false; });
+    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
     ++ff_.counters.row_refreshes;
     if (!schedule_sleeper(s, i, f)) wake(s, i, s.n, close);
   }
@@ -235,9 +241,10 @@ private:
       if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
       ff_.set_wall_due(i, wall < last ? wall : no_contact_step);
     }
+    const bounded_flight fb = bounded(s, f, last);
     for (const auto& [k, j] : rows_.row(i)) {
       if (ff_.awake(j) || rows_.mark(k) > n + refresh_horizon) continue;
-      const auto e = pair_contact(s, i, f, j, last);
+      const auto e = pair_contact(s, i, fb, j, last);
       rows_.set_mark(k, std::min(e, last));
       if (e < last) {
         ff_.schedule(e, wake_reason::pair, i);
@@ -274,8 +281,11 @@ private:
         return false;
       }
       s.boundary.wrap(x);
-      clearance_[i].valid = false;
-      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { clearance_[j].valid = false; });
+      scratch_[i].clearance.valid = false;
+      for (const auto& e : rows_.row(i)) --scratch_[e.partner].awake_partners; // i leaves its old partners' counts
+      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
+      for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners; // and joins its new ones'
+      scratch_[i].awake_partners = count_awake_partners(i);
       ++ff_.counters.row_refreshes;
     }
     if (s.n % s.s.check_interval == 0) {
@@ -292,7 +302,11 @@ private:
     return std::min(last, first_skin_exit_step(f, rows_.reference(i), 0.5 * rows_.skin(), s.s.gravity, s.s.dt,
                                                s.s.t0, s.n, last));
   }
-  std::int64_t pair_contact(const state_type& s, index_t i, const free_flight& f, index_t j, std::int64_t last) const {
+  /// Flight f of sphere i with its rounding bound up to step `last`, for its pair predictions.
+  static bounded_flight bounded(const state_type& s, const free_flight& f, std::int64_t last) {
+    return {f, f.rounding_bound(flight_step_time(s.s.t0, s.n, s.s.dt), flight_step_time(s.s.t0, last, s.s.dt), s.s.gravity)};
+  }
+  std::int64_t pair_contact(const state_type& s, index_t i, const bounded_flight& f, index_t j, std::int64_t last) const {
     return first_pair_contact_step(f, ff_.flight(j), s.p.radius[i] + s.p.radius[j], s.s.gravity, s.s.dt, s.s.t0,
                                    s.n, last, s.boundary);
   }
@@ -320,57 +334,104 @@ private:
   /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
   /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
   void pair_pass(state_type& s) {
-    using pass = granular::pair_pass<typename Scene::law>;
-    auto& rows = rows_;
     const std::int64_t n = s.n;
-    const real t = s.time(), G = s.s.gravity.norm();
-    const vec3& g = s.s.gravity;
+    const real G = s.s.gravity.norm();
     pair_tally tally;
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
       turn_[i] = n;
-      const vec3 xi = s.p.position[i];
-      const real ri = s.p.radius[i];
-      auto& cl = clearance_[i];
-      bool clear = false;
+      auto& cl = scratch_[i].clearance;
       if (cl.valid && s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
-        clear = (xi - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap;
-      }
-      real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
-      for (const auto& [k, j] : rows.row(i)) {
-        if (turn_[j] == n) continue; // checked at j's turn
-        const bool sleeper = !ff_.awake(j);
-        if (sleeper && clear) continue;
-        vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
-        s.boundary.minimum_image(d);
-        const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
-        if (r2 < rs * rs) [[unlikely]] {
-          if (sleeper) {
-            wake(s, j, n, true);
-            ++ff_.counters.wakes_by_contact;
-          }
-          if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
-          const index_t lo = std::min(i, j), hi = std::max(i, j);
-          const auto c = pass::evaluate(s.p, s.pair_params, rows, lo, hi, k, d, r2, s.s.dt);
-          pass::apply(s.p, c);
-          touched_at_[lo] = touched_at_[hi] = n;
-          ++tally.contacts;
-          tally.worst.add(c.i, c.j, c.c.delta, std::min(ri, s.p.radius[j]));
-        } else {
-          if (rows.touching(k)) [[unlikely]] rows.forget(k);
-          if (sleeper) {
-            gap = std::min(gap, std::sqrt(r2) - rs);
-            speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
-          }
+        if ((s.p.position[i] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
+          check_awake_partners(s, i, tally);
+          continue;
         }
       }
-      if (!clear) // margin: 1e-9 of the contact distance against rounding
-        cl = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+      check_all_partners(s, i, tally);
     }
     slots_[0].pairs = tally;
     s.timer.lap(s.profile.pairs);
+  }
+
+  /// Awake sphere i's turn while its clearance holds: its awake partners whose turn is still to
+  /// come. The walk ends at the last of its awake partners (it knows how many it has).
+  void check_awake_partners(state_type& s, index_t i, pair_tally& tally) {
+    const std::int64_t n = s.n;
+    std::int32_t left = scratch_[i].awake_partners;
+    if (left == 0) return;
+    const vec3 xi = s.p.position[i];
+    const real ri = s.p.radius[i];
+    for (const auto& [k, j] : rows_.row(i)) {
+      const std::int64_t turn = turn_[j];
+      if (turn == asleep_turn) continue;
+      if (turn == n) { // checked at j's turn
+        if (--left == 0) return;
+        continue;
+      }
+      --left;
+      vec3 d = xi - s.p.position[j];
+      s.boundary.minimum_image(d);
+      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+      if (r2 < rs * rs) [[unlikely]] touch(s, i, j, k, d, r2, tally);
+      else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+      if (left == 0) return;
+    }
+  }
+
+  /// The awake spheres among i's partners (pair_scratch::awake_partners).
+  std::int32_t count_awake_partners(index_t i) const {
+    std::int32_t c = 0;
+    for (const auto& e : rows_.row(i)) c += ff_.awake(e.partner) ? 1 : 0;
+    return c;
+  }
+
+  /// Awake sphere i's turn without a clearance: every partner whose turn is still to come, a
+  /// sleeper at its flight's position (woken when it touches); the clearance is taken anew.
+  void check_all_partners(state_type& s, index_t i, pair_tally& tally) {
+    const std::int64_t n = s.n;
+    const real t = s.time();
+    const vec3& g = s.s.gravity;
+    const vec3 xi = s.p.position[i];
+    const real ri = s.p.radius[i];
+    real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
+    for (const auto& [k, j] : rows_.row(i)) {
+      const std::int64_t turn = turn_[j];
+      if (turn == n) continue; // checked at j's turn
+      const bool sleeper = turn == asleep_turn;
+      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
+      s.boundary.minimum_image(d);
+      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+      if (r2 < rs * rs) [[unlikely]] {
+        if (sleeper) {
+          wake(s, j, n, true);
+          ++ff_.counters.wakes_by_contact;
+        }
+        touch(s, i, j, k, d, r2, tally);
+      } else {
+        if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+        if (sleeper) {
+          gap = std::min(gap, std::sqrt(r2) - rs);
+          speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
+        }
+      }
+    }
+    // margin: 1e-9 of the contact distance against rounding
+    scratch_[i].clearance = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+  }
+
+  /// The contact of awake spheres i and j (d = x_i - x_j, r2 = |d|^2), evaluated in the pair's
+  /// own order and added to both.
+  void touch(state_type& s, index_t i, index_t j, index_t k, vec3 d, real r2, pair_tally& tally) {
+    using pass = granular::pair_pass<typename Scene::law>;
+    if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
+    const index_t lo = std::min(i, j), hi = std::max(i, j);
+    const auto c = pass::evaluate(s.p, s.pair_params, rows_, lo, hi, k, d, r2, s.s.dt);
+    pass::apply(s.p, c);
+    touched_at_[lo] = touched_at_[hi] = s.n;
+    ++tally.contacts;
+    tally.worst.add(c.i, c.j, c.c.delta, std::min(s.p.radius[i], s.p.radius[j]));
   }
 
   /// Walks the awake list; a sphere that falls asleep leaves its place to the last one, which
@@ -395,9 +456,10 @@ private:
     std::int64_t first = std::min(wall, skin);
     auto& pending = pending_;
     pending.clear();
+    const bounded_flight fb = bounded(s, f, last);
     for (const auto& [k, j] : rows_.row(i)) {
       if (ff_.awake(j)) continue;
-      const auto e = pair_contact(s, i, f, j, last);
+      const auto e = pair_contact(s, i, fb, j, last);
       first = std::min(first, e);
       pending.emplace_back(k, std::min(e, last));
     }
@@ -406,6 +468,7 @@ private:
       return false;
     }
     ff_.sleep(i, f, wall < last ? wall : no_contact_step);
+    turn_[i] = asleep_turn;
     if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
     ff_.schedule(skin, wake_reason::skin, i);
     for (const auto& [k, e] : pending) {
@@ -414,7 +477,10 @@ private:
       ff_.schedule(e, wake_reason::pair, rows_.other(k, i));
       ff_.schedule(e, wake_reason::pair, i);
     }
-    for (const auto& [k, j] : rows_.row(i)) clearance_[j].valid = false; // a new flight near them
+    for (const auto& [k, j] : rows_.row(i)) {
+      scratch_[j].clearance.valid = false; // a new flight near them
+      --scratch_[j].awake_partners;
+    }
     return true;
   }
 
@@ -444,6 +510,9 @@ private:
         touching |= d.squaredNorm() < rs * rs;
       }
       c.audit_missed += touching;
+    }
+    for (const index_t i : ff_.awake_list()) { // a wrong count of awake partners could skip a contact
+      c.audit_missed += scratch_[i].awake_partners != count_awake_partners(i);
     }
     if (n <= audit_every_pair_max) {
       auto& x = audit_positions_;
@@ -492,9 +561,21 @@ private:
 
   free_flight_schedule ff_; ///< sleep states and events
   rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
-  // The step of each sphere's last contact and pair-pass turn, clearances, scratch.
+  /// turn_[i]: the step of awake sphere i's last turn in the pair pass, or asleep_turn while it
+  /// sleeps, so that one load tells the pair pass both whether a partner had its turn and
+  /// whether it sleeps.
+  static constexpr std::int64_t asleep_turn = std::numeric_limits<std::int64_t>::max();
+  // The step of each sphere's last contact and pair-pass turn, scratch.
   std::vector<std::int64_t> touched_at_, turn_;
-  std::vector<free_flight_clearance> clearance_;
+  /// What the pair pass reads of an awake sphere, in one cache line: its clearance and the
+  /// count of its awake partners (kept for the awake spheres; a sleeper's is taken afresh when
+  /// it wakes).
+  struct alignas(64) pair_scratch {
+    free_flight_clearance clearance;
+    std::int32_t awake_partners = 0;
+  };
+  static_assert(sizeof(pair_scratch) == 64);
+  std::vector<pair_scratch> scratch_;
   std::vector<index_t> refresh_due_;
   std::vector<std::pair<index_t, std::int64_t>> pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)

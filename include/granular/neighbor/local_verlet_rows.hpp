@@ -19,11 +19,15 @@
 // hence deterministic. The references are binned in one grid per size class (up to four
 // distinct radii; more share one grid), each with cells at least 2 R_class + skin wide,
 // wrapped on the periodic axes and clamped on the open ones: a small sphere among large ones
-// scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120).
+// scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120). The cells of a
+// grid lie in one block with the same room each, so a query reads neighbouring cells from one
+// array (a cell of its own heap block cost a cache miss per cell visited), and skips a cell
+// whose nearest point is out of range.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -97,14 +101,14 @@ public:
   /// Sphere i (now at x, wrapped) takes x as its reference; its row loses the pairs out of
   /// range that do not touch and gains those in range. on_new(k, j) for each new pair.
   template <class Particles, class Boundary, class OnNew>
-  void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x, OnNew&& on_new) {
+  [[gnu::noinline]] void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x, OnNew&& on_new) {
     ref_[i] = x;
     const std::size_t c = grids_[class_of_[i]].cell_index(x);
     if (c != cell_of_[i]) {
       erase(i);
       insert(i, c);
     } else {
-      grids_[class_of_[i]].cells[c][slot_[i]].reference = x;
+      grids_[class_of_[i]].cells.at(c, slot_[i]).reference = x;
     }
     auto& row = rows_[i];
     std::size_t kept = 0;
@@ -130,11 +134,11 @@ public:
     a.put(std::uint64_t{grids_.size()});
     for (const auto& g : grids_) {
       a.put(g.axes); a.put(g.radius);
-      a.put(std::uint64_t{g.cells.size()}); // the spheres of each cell (the references are ref_)
+      a.put(std::uint64_t{g.cells.cells()}); // the spheres of each cell (the references are ref_)
       std::vector<index_t> spheres;
-      for (const auto& cell : g.cells) {
+      for (std::size_t c = 0; c < g.cells.cells(); ++c) {
         spheres.clear();
-        for (const cell_entry& e : cell) spheres.push_back(e.sphere);
+        for (const cell_entry& e : g.cells[c]) spheres.push_back(e.sphere);
         a.put(spheres);
       }
     }
@@ -151,14 +155,16 @@ public:
       a.get(g.axes); a.get(g.radius);
       std::vector<std::vector<index_t>> spheres;
       get_nested(a, spheres);
-      g.cells.assign(spheres.size(), {});
+      g.cells.assign(spheres.size());
       for (std::size_t c = 0; c < spheres.size(); ++c)
-        for (const index_t j : spheres[c]) g.cells[c].push_back({ref_[j], j});
+        for (const index_t j : spheres[c]) g.cells.push(c, {ref_[j], j});
     }
     slot_.assign(ref_.size(), 0);
     for (const auto& g : grids_)
-      for (const auto& cell : g.cells)
+      for (std::size_t c = 0; c < g.cells.cells(); ++c) {
+        const auto cell = g.cells[c];
         for (std::size_t m = 0; m < cell.size(); ++m) slot_[cell[m].sphere] = static_cast<index_t>(m);
+      }
   }
 
   std::size_t memory_bytes() const {
@@ -167,8 +173,7 @@ public:
                     mark_.capacity() * sizeof(std::int64_t) +
                     hist_.capacity() * sizeof(History) + class_of_.capacity();
     for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
-    for (const auto& g : grids_)
-      for (const auto& c : g.cells) b += c.capacity() * sizeof(cell_entry) + sizeof(c);
+    for (const auto& g : grids_) b += g.cells.memory_bytes();
     return b;
   }
 
@@ -181,6 +186,23 @@ private:
       const auto c = static_cast<std::int64_t>(std::floor((x - origin) / width));
       if (periodic) return static_cast<std::int32_t>(((c % count) + count) % count);
       return static_cast<std::int32_t>(std::clamp<std::int64_t>(c, 0, count - 1));
+    }
+    /// A lower bound of |x - y| for every y binned in cell e (the nearest image on a periodic
+    /// axis, whose cells and x lie within [origin, origin + L]; an end cell of an open axis
+    /// reaches to infinity), less 1e-7 of a width against the rounding of the binning and of
+    /// the box length (~1e-16 of it). Zero for a NaN x.
+    real gap(real x, std::int32_t e) const {
+      real g;
+      if (periodic) {
+        const real L = width * count;
+        real dc = std::abs(x - (origin + (static_cast<real>(e) + 0.5) * width));
+        if (dc > 0.5 * L) dc = L - dc;
+        g = dc - 0.5 * width;
+      } else {
+        const real lo = origin + static_cast<real>(e) * width, hi = lo + width;
+        g = std::max(e > 0 ? lo - x : real(0), e < count - 1 ? x - hi : real(0));
+      }
+      return std::max<real>(0, g - 1e-7 * width);
     }
     /// The distinct cells within `reach` of c (wrapped or clamped), in increasing offset.
     std::size_t around(std::int32_t c, std::int32_t reach, std::array<std::int32_t, 9>& out) const {
@@ -202,11 +224,50 @@ private:
     vec3 reference;
     index_t sphere;
   };
+  /// The cells of a grid in one block, each with room for the same number of entries (doubled
+  /// for all when one overflows), so that a query reads neighbouring cells from one array
+  /// instead of one heap block each. A cell keeps the order of a vector: push appends, and
+  /// erase moves the last entry into the hole.
+  struct cell_block {
+    std::vector<cell_entry> entries; ///< cell c's entries at [c room, c room + size[c])
+    std::vector<index_t> size;
+    std::size_t room = 4;
+    void assign(std::size_t cells) {
+      size.assign(cells, 0);
+      entries.assign(cells * room, {});
+    }
+    std::size_t cells() const { return size.size(); }
+    std::span<const cell_entry> operator[](std::size_t c) const { return {entries.data() + c * room, size[c]}; }
+    cell_entry& at(std::size_t c, index_t m) { return entries[c * room + m]; }
+    /// Appends e to cell c; returns its slot.
+    index_t push(std::size_t c, const cell_entry& e) {
+      if (size[c] == room) widen();
+      entries[c * room + size[c]] = e;
+      return size[c]++;
+    }
+    /// Removes the entry of slot m from cell c (the last one takes its place); returns the
+    /// entry that moved.
+    cell_entry erase(std::size_t c, index_t m) {
+      const cell_entry last = entries[c * room + --size[c]];
+      entries[c * room + m] = last;
+      return last;
+    }
+    std::size_t memory_bytes() const { return entries.capacity() * sizeof(cell_entry) + size.capacity() * sizeof(index_t); }
+
+  private:
+    void widen() {
+      std::vector<cell_entry> wider(entries.size() * 2);
+      for (std::size_t c = 0; c < size.size(); ++c)
+        std::copy_n(entries.begin() + static_cast<std::ptrdiff_t>(c * room), size[c], wider.begin() + static_cast<std::ptrdiff_t>(2 * c * room));
+      entries.swap(wider);
+      room *= 2;
+    }
+  };
   /// The references of one size class binned in cells at least 2 R + skin wide.
   struct grid {
     std::array<grid_axis, 3> axes{};
     real radius = 0; ///< the class's largest radius
-    std::vector<std::vector<cell_entry>> cells;
+    cell_block cells;
     std::size_t flat(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
       return (static_cast<std::size_t>(cz) * axes[1].count + cy) * axes[0].count + cx;
     }
@@ -246,7 +307,7 @@ private:
         ax.origin = lo;
         ax.width = ax.count > 1 ? extent / ax.count : min_width;
       }
-      g.cells.assign(static_cast<std::size_t>(g.axes[0].count) * g.axes[1].count * g.axes[2].count, {});
+      g.cells.assign(static_cast<std::size_t>(g.axes[0].count) * g.axes[1].count * g.axes[2].count);
     }
   }
 
@@ -267,13 +328,23 @@ private:
       const real range = ri + g.radius + skin_, range2 = range * range;
       std::array<std::array<std::int32_t, 9>, 3> c{};
       std::array<std::size_t, 3> m{};
+      std::array<std::array<real, 9>, 3> gap2{}; // per listed cell, a lower bound of the squared distance along the axis
       for (std::size_t a = 0; a < 3; ++a) {
         const auto reach = static_cast<std::int32_t>(std::ceil(range / g.axes[a].width)); // <= 4 (make_grids)
         m[a] = g.axes[a].around(g.axes[a].cell(x[a]), reach, c[a]);
+        for (std::size_t q = 0; q < m[a]; ++q) {
+          const real gq = g.axes[a].gap(x[a], c[a][q]);
+          gap2[a][q] = gq * gq;
+        }
       }
+      // A cell whose nearest point lies out of range holds no candidate in range: it is not read
+      // (the candidates read, and their order, are those of reading every cell).
       for (std::size_t az = 0; az < m[2]; ++az)
-        for (std::size_t ay = 0; ay < m[1]; ++ay)
-          for (std::size_t ax = 0; ax < m[0]; ++ax)
+        for (std::size_t ay = 0; ay < m[1]; ++ay) {
+          const real gyz = gap2[2][az] + gap2[1][ay];
+          if (!(gyz < range2)) continue;
+          for (std::size_t ax = 0; ax < m[0]; ++ax) {
+            if (!(gyz + gap2[0][ax] < range2)) continue;
             for (const cell_entry& e : g.cells[g.flat(c[0][ax], c[1][ay], c[2][az])]) {
               if (e.sphere == i) continue;
               vec3 d = x - e.reference;
@@ -284,6 +355,8 @@ private:
               const real s = ri + p.radius[j] + skin_; // as in_range
               if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
             }
+          }
+        }
     }
   }
 
@@ -308,17 +381,12 @@ private:
   }
 
   void insert(index_t i, std::size_t c) {
-    auto& cell = grids_[class_of_[i]].cells[c];
     cell_of_[i] = static_cast<index_t>(c);
-    slot_[i] = static_cast<index_t>(cell.size());
-    cell.push_back({ref_[i], i});
+    slot_[i] = grids_[class_of_[i]].cells.push(c, {ref_[i], i});
   }
   void erase(index_t i) {
-    auto& cell = grids_[class_of_[i]].cells[cell_of_[i]];
-    const cell_entry last = cell.back();
-    cell[slot_[i]] = last;
-    slot_[last.sphere] = slot_[i];
-    cell.pop_back();
+    const cell_entry moved = grids_[class_of_[i]].cells.erase(cell_of_[i], slot_[i]);
+    slot_[moved.sphere] = slot_[i];
   }
 
   template <class Archive, class T>
