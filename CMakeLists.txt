@@ -18,6 +18,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
+include(GranularComponents)
 include(CMakePackageConfigHelpers)
 
 # Optional components, each found through pkg-config:
@@ -25,8 +26,10 @@ include(CMakePackageConfigHelpers)
 #   GRANULAR_WITH_PNG  (default ON): look for Cairo (cairo); granular::png exists only if found.
 # ON means "look, and use it if found" (configure does not fail without it); OFF means "do not
 # look" (no granular::fftw / granular::png, nothing about them in the installed package).
-# Our own tests, examples and benchmarks need both: with any of GRANULAR_BUILD_TESTS/EXAMPLES/
-# BENCHMARKS on, a missing FFTW or Cairo is a configure error.
+# Our own tests, examples and benchmarks build with any combination: what needs a component
+# this build lacks (structure_analysis, vibrated_mixture, the Python module, the tests and
+# benchmarks that include structure_factor.hpp or png_snapshot.hpp) is left out, each with a
+# configure message (cmake/GranularComponents.cmake); everything else builds and installs.
 option(GRANULAR_WITH_FFTW "Look for FFTW and provide granular::fftw when it is found" ON)
 option(GRANULAR_WITH_PNG "Look for Cairo and provide granular::png when it is found" ON)
 
@@ -34,30 +37,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP COMPONENTS CXX)
 
-set(granular_own_programs OFF)
-if(GRANULAR_BUILD_TESTS OR GRANULAR_BUILD_EXAMPLES OR GRANULAR_BUILD_BENCHMARKS)
-  set(granular_own_programs ON)
-  foreach(opt GRANULAR_WITH_FFTW GRANULAR_WITH_PNG)
-    if(NOT ${opt})
-      message(FATAL_ERROR "${opt}=OFF, but granular's tests, examples and benchmarks need FFTW and Cairo: "
-                          "set GRANULAR_BUILD_TESTS, GRANULAR_BUILD_EXAMPLES and GRANULAR_BUILD_BENCHMARKS to OFF, "
-                          "or ${opt} to ON")
-    endif()
-  endforeach()
-endif()
-set(granular_pkg_required)
-if(granular_own_programs)
-  set(granular_pkg_required REQUIRED)
-endif()
 if(GRANULAR_WITH_FFTW OR GRANULAR_WITH_PNG)
-  find_package(PkgConfig ${granular_pkg_required})
+  find_package(PkgConfig)
 endif()
 if(PKG_CONFIG_FOUND)
   if(GRANULAR_WITH_FFTW)
-    pkg_check_modules(FFTW3 ${granular_pkg_required} IMPORTED_TARGET fftw3)
+    pkg_check_modules(FFTW3 IMPORTED_TARGET fftw3)
   endif()
   if(GRANULAR_WITH_PNG)
-    pkg_check_modules(CAIRO ${granular_pkg_required} IMPORTED_TARGET cairo)
+    pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
   endif()
 endif()
 

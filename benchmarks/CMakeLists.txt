@@ -1,9 +1,15 @@
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+granular_component_targets(granular_targets)
 foreach(src IN LISTS bench_sources)
   get_filename_component(name ${src} NAME_WE)
+  granular_components_missing(missing ${src})
+  if(missing)
+    granular_skip_message(${name} ${missing})
+    continue()
+  endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE granular::fftw benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE ${granular_targets} benchmark::benchmark benchmark::benchmark_main)
 endforeach()
 
 # Run time against error: accuracy_collisions; scene_error.py and plot_accuracy.py drive it.

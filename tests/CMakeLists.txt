@@ -6,9 +6,21 @@ include(GranularHeaderCheck)
 add_library(granular_catch_main OBJECT catch_main.cpp)
 target_link_libraries(granular_catch_main PUBLIC Catch2::Catch2)
 
-file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.cpp)
+# A test file that includes a header of a component this build lacks is left out.
+file(GLOB_RECURSE all_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.cpp)
+set(test_sources)
+foreach(src IN LISTS all_test_sources)
+  granular_components_missing(missing ${src})
+  if(missing)
+    file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+    granular_skip_message("test ${rel}" ${missing})
+  else()
+    list(APPEND test_sources ${src})
+  endif()
+endforeach()
+granular_component_targets(granular_targets)
 add_executable(granular_tests ${test_sources} $<TARGET_OBJECTS:granular_catch_main>)
-target_link_libraries(granular_tests PRIVATE granular::fftw Catch2::Catch2 granular_warnings)
+target_link_libraries(granular_tests PRIVATE ${granular_targets} Catch2::Catch2 granular_warnings)
 target_compile_definitions(granular_tests PRIVATE
   GRANULAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GRANULAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -48,6 +60,7 @@ add_test(NAME consumer_build
 set_tests_properties(consumer_build PROPERTIES DEPENDS consumer_install FIXTURES_REQUIRED consumer)
 set_tests_properties(consumer_install PROPERTIES FIXTURES_SETUP consumer)
 # The same install asked for its optional components: find_package(granular COMPONENTS fftw png).
+if(TARGET granular::fftw AND TARGET granular::png)
 add_test(NAME consumer_build_components
   COMMAND ${CMAKE_COMMAND} -E env CMAKE_PREFIX_PATH=${PROJECT_BINARY_DIR}/consumer_prefix
           ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
@@ -55,6 +68,9 @@ add_test(NAME consumer_build_components
           --build-generator ${CMAKE_GENERATOR} --build-options -DGRANULAR_CONSUMER_COMPONENTS=fftw,png
           --test-command components_app)
 set_tests_properties(consumer_build_components PROPERTIES DEPENDS consumer_install FIXTURES_REQUIRED consumer)
+else()
+  message(STATUS "granular: test consumer_build_components not added: needs FFTW and Cairo")
+endif()
 
 # A second, minimal configuration of granular (no tests/examples/benchmarks, FFTW and Cairo off,
 # pkg-config disabled), installed into its own prefix: plain granular::granular must work from it,
@@ -86,25 +102,54 @@ set_tests_properties(consumer_minimal_config consumer_minimal_build consumer_min
   PROPERTIES DEPENDS consumer_minimal_install FIXTURES_REQUIRED consumer_minimal)
 set_tests_properties(consumer_minimal_missing_component PROPERTIES
   PASS_REGULAR_EXPRESSION "fftw:[\r\n\t ]+this[\r\n\t ]+granular[\r\n\t ]+was[\r\n\t ]+built[\r\n\t ]+without")
+# FFTW and Cairo off, every other option at its default: configures, leaves out what needs them,
+# installs (configure and install only: no compilation).
+add_test(NAME options_without_fftw_cairo
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}/without_fftw_cairo/build
+          -DPREFIX=${PROJECT_BINARY_DIR}/without_fftw_cairo/prefix -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/without_fftw_cairo.cmake)
 # docs/architecture.md shows the consumer's extension files: each code block must be a copy of one.
 add_test(NAME consumer_doc_code
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_doc_code.sh ${PROJECT_SOURCE_DIR}/docs/architecture.md
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 
+# granular_add_script_test(<name> <script>): the test <name> running `bash <script> BUILD_DIR
+# SOURCE_DIR`, unless the script runs a program (vibrated_mixture, structure_analysis) that
+# this build lacks (left out for a missing component, or examples off): then a message instead.
+function(granular_add_script_test name script)
+  file(READ ${script} text)
+  set(missing)
+  foreach(program vibrated_mixture structure_analysis)
+    if(text MATCHES "${program}" AND NOT TARGET ${program})
+      list(APPEND missing ${program})
+    endif()
+  endforeach()
+  if(missing)
+    string(JOIN " and " missing ${missing})
+    message(STATUS "granular: test ${name} not added: ${missing} not built")
+  else()
+    add_test(NAME ${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  endif()
+endfunction()
+
 # Example programs are tested through their command lines (tests/cli/*.sh get the build dir).
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script IN LISTS cli_tests)
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
+  granular_add_script_test(cli_${name} ${script})
+  if(TEST cli_${name})
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
+  endif()
 endforeach()
 
 # The state-point workflow (Snakemake): locally, and on a private single-node Slurm.
 file(GLOB workflow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/workflow/*.sh)
 foreach(script IN LISTS workflow_tests)
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME workflow_${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(workflow_${name} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS workflow)
+  granular_add_script_test(workflow_${name} ${script})
+  if(TEST workflow_${name})
+    set_tests_properties(workflow_${name} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS workflow)
+  endif()
 endforeach()
 
 # The study tools (python/granular/study/): pytest on synthetic run folders and every refusal.
