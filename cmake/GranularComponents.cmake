@@ -1,18 +1,46 @@
-# What our own programs, tests and benchmarks need of the optional components, read from the
-# headers they #include, so that a build without FFTW or Cairo leaves out exactly those and says so:
-#   fftw: analysis/structure_factor.hpp (or analysis/analysis.hpp, which includes it), fftw3.h
-#   png:  io/png_snapshot.hpp, cairo.h
+# What our own programs, tests and benchmarks need of the optional components, read from what
+# they #include, so that a build without FFTW or Cairo leaves out exactly those and says so:
+#   fftw: fftw3.h, or a granular header that includes it, directly or not (structure_factor.hpp,
+#         analysis/analysis.hpp)
+#   png:  cairo.h, or a granular header that includes it (io/png_snapshot.hpp)
 # A component is present when its target granular::<component> exists (found at configure time).
+
+# granular_include_pattern(<out> <library header regex> <include dir>): a regex matching an
+# #include of the library header or of any granular header under <include dir> that includes
+# it, directly or through other granular headers (to a fixed point).
+function(granular_include_pattern out library include_dir)
+  file(GLOB_RECURSE headers RELATIVE ${include_dir} CONFIGURE_DEPENDS ${include_dir}/granular/*.hpp)
+  set(pattern "${library}")
+  set(found)
+  set(changed TRUE)
+  while(changed)
+    set(changed FALSE)
+    foreach(h IN LISTS headers)
+      if(NOT h IN_LIST found)
+        file(READ ${include_dir}/${h} text)
+        if(text MATCHES "#[ \t]*include[ \t]*[<\"](${pattern})[>\"]")
+          list(APPEND found ${h})
+          string(REPLACE "." "\\." h_regex ${h})
+          string(APPEND pattern "|${h_regex}")
+          set(changed TRUE)
+        endif()
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} "#[ \t]*include[ \t]*[<\"](${pattern})[>\"]" PARENT_SCOPE)
+endfunction()
+granular_include_pattern(GRANULAR_FFTW_INCLUDES "fftw3\\.h" ${CMAKE_CURRENT_LIST_DIR}/../include)
+granular_include_pattern(GRANULAR_PNG_INCLUDES "cairo\\.h" ${CMAKE_CURRENT_LIST_DIR}/../include)
 
 # granular_components_needed(<out> <file>...): the components that the files include.
 function(granular_components_needed out)
   set(needed)
   foreach(file IN LISTS ARGN)
     file(READ ${file} text)
-    if(text MATCHES "#[ \t]*include[ \t]*[<\"](granular/analysis/(structure_factor|analysis)\\.hpp|fftw3\\.h)")
+    if(text MATCHES "${GRANULAR_FFTW_INCLUDES}")
       list(APPEND needed fftw)
     endif()
-    if(text MATCHES "#[ \t]*include[ \t]*[<\"](granular/io/png_snapshot\\.hpp|cairo\\.h)")
+    if(text MATCHES "${GRANULAR_PNG_INCLUDES}")
       list(APPEND needed png)
     endif()
   endforeach()
