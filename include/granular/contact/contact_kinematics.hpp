@@ -19,6 +19,14 @@ struct contact_kinematics {
   // Filled only for laws with a contact torque (has_contact_torque), which see the spins:
   vec3 w_rel;   ///< relative angular velocity w_i - w_j (w_i for a wall)
   real I_roll;  ///< rolling inertia (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2))^-1, Ai et al. (2011)
+  real inv_I_i; ///< 1/I_i, I_i the moment of inertia of i about its centre (the particle store's
+                ///< inv_inertia: 1/(2/5 m R^2) for a solid sphere) [1/(kg m^2)]
+  real inv_I_j; ///< 1/I_j; 0 for a wall (infinite inertia)
+
+  /// Twisting inertia (1/I_i + 1/I_j)^-1 (I_i at a wall): a torque M on i and -M on j about n
+  /// changes the relative spin (w_i - w_j).n at M/I_twist, the rotational analogue of m_eff.
+  /// Computed when asked, from the inverse inertias the kernel has already loaded.
+  real twist_inertia() const { return 1.0 / (inv_I_i + inv_I_j); }
 };
 
 /// Result of a law: force on i is normal * n + tangential (on j the opposite).

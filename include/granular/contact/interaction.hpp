@@ -52,6 +52,8 @@ inline contact_result sphere_contact(const Particles& p, index_t i, index_t j, c
   if constexpr (declares_contact_torque<Law>) {
     c.w_rel = p.rotation.omega[i] - p.rotation.omega[j];
     c.I_roll = 1.0 / (1.0 / detail::inertia_about_contact(p, i) + 1.0 / detail::inertia_about_contact(p, j));
+    c.inv_I_i = p.rotation.inv_inertia[i];
+    c.inv_I_j = p.rotation.inv_inertia[j];
   }
   const contact_force f = Law::force(prm, c, hist, dt);
   contact_result out;
@@ -96,6 +98,8 @@ inline contact_result wall_contact(const Particles& p, index_t i, real delta, in
   if constexpr (declares_contact_torque<Law>) {
     c.w_rel = p.rotation.omega[i];
     c.I_roll = detail::inertia_about_contact(p, i);
+    c.inv_I_i = p.rotation.inv_inertia[i];
+    c.inv_I_j = 0; // the wall does not turn
   }
   const contact_force f = Law::force(prm, c, hist, dt);
   contact_result out;
