@@ -23,10 +23,10 @@ enable_testing()
 add_test(NAME consumer_app COMMAND consumer_app)
 # Extensions written from docs/architecture.md alone (the page's code blocks are these files):
 # a rolling model and an observer in the page's minimal scene (extension_app); a neighbour
-# search, a stepper and the body of a new phase (policies_app). Not rebuilt by the components
-# test, which is about the components.
+# search, a stepper and the body of a new phase (policies_app); rolling and twisting resistance
+# together (torques_app). Not rebuilt by the components test, which is about the components.
 if(NOT GRANULAR_CONSUMER_COMPONENTS)
-  foreach(app extension policies)
+  foreach(app extension policies torques)
     add_executable(${app}_app ${app}.cpp)
     target_link_libraries(${app}_app PRIVATE granular::granular)
     add_test(NAME ${app}_app COMMAND ${app}_app)

@@ -17,6 +17,8 @@
 #include <granular/simulation.hpp>
 #include <granular/walls/flat_walls.hpp>
 
+#include "spinning_pair.hpp"
+
 using namespace granular;
 
 namespace {
@@ -88,12 +90,8 @@ TEST_CASE("the paper's law without rolling is unchanged by the hook", "[contact]
 
 TEST_CASE("pair torques of the hook are equal and opposite, in the tangent plane, of size mu_r R_eff F_n",
           "[contact][rolling]") {
-  particle_store<true> p;
-  const real Ri = 1.5e-3, Rj = 0.5e-3;
-  p.add(vec3(0, 0, 0), vec3(0.01, -0.02, 0.005), Ri, 1000);
-  p.add(vec3(Ri + Rj - 2e-6, 3e-5, -2e-5), vec3(-0.03, 0.01, 0), Rj, 1000);
-  p.rotation.omega[0] = vec3(3, -1, 2);
-  p.rotation.omega[1] = vec3(-4, 5, 1);
+  const particle_store<true> p = spinning_pair();
+  const real Ri = p.radius[0], Rj = p.radius[1];
   material m;
   m.rolling_friction = 0.2;
   const vec3 d = p.position[0] - p.position[1];
