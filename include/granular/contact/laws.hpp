@@ -9,6 +9,7 @@
 #include <granular/contact/mindlin.hpp>
 #include <granular/contact/no_friction.hpp>
 #include <granular/contact/spring_dashpot_rolling.hpp>
+#include <granular/contact/torques.hpp> // several torque sub-models in one law
 #include <granular/contact/tsuji_damping.hpp>
 
 namespace granular {
