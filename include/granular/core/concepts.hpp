@@ -59,8 +59,7 @@ concept RollingModel =
 /// `torque(params, kinematics, force, history, dt) -> vec3`, the torque on i beyond the lever
 /// arm times the tangential force (on j the opposite; a wall takes no torque). Such a law sees
 /// the spins and inertias (contact_kinematics::w_rel, I_roll, inv_I_i, inv_I_j, twist_inertia()),
-/// so it needs the rotational fields: it must
-/// have friction.
+/// so it needs the rotational fields: it must have friction.
 template <class L>
 concept ContactTorque =
     bool(L::has_friction) &&
