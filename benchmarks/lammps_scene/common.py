@@ -213,6 +213,8 @@ def _study_module(name: str):
 
 # (step, columns sorted by id, box) per frame of a LAMMPS text dump, of either code
 read_dump = _study_module("dump").read_dump
+# temperatures and contacts of a frame (one definition with the dense-state statistics)
+observables = _study_module("observables")
 
 
 def last_dump_frame(path: str):
@@ -273,29 +275,19 @@ def frame_observables(step: int, c: dict, scene: Scene) -> dict:
     """Per-species granular temperatures (species mean subtracted; T_h = (var vx + var vy)/2,
     T_z = var vz), pair contacts per particle 2 n_pairs / N from |r_ij| < R_i + R_j (periodic in
     x, y), wall contacts per particle (z - R < z_lo(t) or z + R > z_hi(t), wiggle at this step),
-    and the mean height of each species above the lower wall."""
-    from scipy.spatial import cKDTree
-
+    and the mean height of each species above the lower wall. The temperatures and the contacts
+    are the study package's (python/granular/study/observables.py)."""
     out = {}
     t = c["type"].astype(int)
     for name, ty in (("large", 1), ("small", 2)):
         s = t == ty
         if s.sum() == 0:
             continue
-        out[f"T_h_{name}"] = 0.5 * (np.var(c["vx"][s]) + np.var(c["vy"][s]))
-        out[f"T_z_{name}"] = np.var(c["vz"][s])
-    L = scene.L
+        out[f"T_h_{name}"], out[f"T_z_{name}"] = observables.temperatures(c["vx"][s], c["vy"][s], c["vz"][s])
     zlo = scene.wall_lo(step)
-    pos = np.column_stack([np.mod(c["x"], L), np.mod(c["y"], L), c["z"]])
-    pos[:, :2][pos[:, :2] >= L] = 0.0
     r = c["radius"]
-    tree = cKDTree(pos, boxsize=[L, L, 1.0])  # z: a period far larger than the slab (no image)
-    pairs = tree.query_pairs(2 * r.max(), output_type="ndarray")
-    d = pos[pairs[:, 0]] - pos[pairs[:, 1]]
-    d[:, :2] -= L * np.round(d[:, :2] / L)
-    dist = np.sqrt((d * d).sum(axis=1))
     n = len(r)
-    out["contacts_per_particle"] = 2.0 * np.count_nonzero(dist < r[pairs[:, 0]] + r[pairs[:, 1]]) / n
+    out["contacts_per_particle"] = 2.0 * len(observables.contact_pairs(c["x"], c["y"], c["z"], r, (scene.L, scene.L))) / n
     zhi = zlo + scene.H
     out["wall_contacts_per_particle"] = (np.count_nonzero(c["z"] - r < zlo) + np.count_nonzero(c["z"] + r > zhi)) / n
     for name, ty in (("large", 1), ("small", 2)):

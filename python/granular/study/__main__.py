@@ -16,6 +16,7 @@ GROUPS = {
     "ratio3": ("against_ratio3", "series against the ratio-3 rows of results.csv"),
     "convention": ("convention", "the convention series against the ratio-3 rows of results.csv"),
     "ring": ("ring", "angular harmonics of S(k) on its first ring per species (m-fold symmetry) against a random null"),
+    "dense": ("dense", "a dense state in LAMMPS and both engines: Psi6, contacts, temperatures, block errors, gaps"),
 }
 
 

@@ -1,0 +1,446 @@
+"""dense RUNS_DIR --out DIR: the order and the temperatures of a dense state in LAMMPS and in
+granular's two engines, with errors that respect the correlation between frames.
+
+    PYTHONPATH=build/python /usr/bin/python3 -m granular.study dense /work/runs_dense --out OUT
+
+RUNS_DIR holds <state>/r<k>/<code>/ (benchmarks/lammps_scene/banked_state.py --out, one
+realisation k and one code each): lammps.dump for code lammps, granular_<code>/dump.lammpstrj for
+skip and step; a run is finished when its timing.json is there (only finished runs are read, unless
+--unfinished). The time step comes from granular_<code>/config.json or, for LAMMPS, from the bank's
+bank/config.json (both codes run the bank's dt).
+
+Per frame (every frame of the dump, t = step dt):
+  psi6         |Psi6| of the large spheres (type 1) projected on xy, Voronoi neighbours
+               (granular.Hexatic, the library's analysis/hexatic.hpp, as structure_analysis --type 1)
+  psi6_local   (1/N_l) sum_j |psi6_j| of the same spheres (Hexatic.local_order)
+  ll_contacts  large-large contacts per large sphere, 2 n_ll / N_l
+  ls_contacts  large-small contacts per large sphere, n_ls / N_l
+               (a contact: centre distance < R_i + R_j, x and y periodic; observables.contact_pairs)
+  T_h_<sp>, T_z_<sp>  (var vx + var vy) / 2 and var vz of species sp = large, small, its mean
+               velocity subtracted (observables.temperatures, as common.frame_observables)
+
+Per run: the frames with t >= --settle (default 1 s) are cut into consecutive blocks of
+--block seconds (default 2 s; the remainder is dropped at the start, so the blocks end at the
+last frame). The run's value is the mean of its block means, its error the standard error of the
+block means (stats.standard_error). With --block auto each observable of each run gets blocks of
+ceil(4 tau_int) frames, tau_int the integrated autocorrelation time (Sokal's estimator, below):
+adjacent block means of an AR(1) series are then correlated by about tau_int / (2 b) = 1/8.
+Every run also reports tau_int (seconds) and the ratio block / tau_int, so that a fixed block
+shorter than a few tau_int shows.
+
+Per code (realisations pooled, K runs): the mean of the run values, with
+  err_within  = sqrt(sum_k err_k^2) / K      (the runs' own block errors),
+  err_between = stdev(run values) / sqrt(K)  (the scatter of the realisations; K >= 2),
+  err         = the larger of the two (the rule of docs/lammps-crosscheck.md's protocol), and
+  chi2_dof    = sum_k (m_k - m)^2 / err_k^2 / (K - 1): about 1 when the block errors explain the
+               scatter of the realisations.
+Per pair of codes (a, b): gap = m_a - m_b, err = sqrt(err_a^2 + err_b^2) (independent runs),
+z = gap / err, within_2sigma = |z| <= 2.
+
+Outputs in --out: frames.csv (every frame of every run), runs.csv (per run and observable),
+summary.csv (kind "code": per code; kind "gap": per pair), summary.md (one table per state).
+
+tau_int (Sokal, "Monte Carlo methods in statistical mechanics", 1997, section 3; in frames):
+tau_int(W) = 1/2 + sum_{t=1..W} rho(t), rho the normalised autocorrelation of the series, at the
+first window W >= 5 tau_int(W) (W < N / 2); then var(mean) ~ 2 tau_int var(x) / N.
+"""
+import math
+import os
+import sys
+
+import numpy as np
+import pandas as pd
+
+from .dump import read_dump
+from .observables import contact_pairs, temperatures
+from .runs import load_json
+from .stats import exact_mean, standard_error
+
+CODES = ("lammps", "skip", "step")
+PAIRS = (("lammps", "skip"), ("lammps", "step"), ("step", "skip"))
+SPECIES = (("large", 1), ("small", 2))
+# observable: (label of the markdown table, scale of the table's numbers)
+OBSERVABLES = {
+    "psi6": ("Psi6 (large)", 1.0),
+    "psi6_local": ("local Psi6 (large)", 1.0),
+    "ll_contacts": ("large-large contacts per large sphere", 1.0),
+    "ls_contacts": ("large-small contacts per large sphere", 1.0),
+    "T_h_large": ("T_h large (1e-3 m^2/s^2)", 1e3),
+    "T_z_large": ("T_z large (1e-3 m^2/s^2)", 1e3),
+    "T_h_small": ("T_h small (1e-3 m^2/s^2)", 1e3),
+    "T_z_small": ("T_z small (1e-3 m^2/s^2)", 1e3),
+}
+AUTO_BLOCK_TAUS = 4  # --block auto: blocks of ceil(4 tau_int) frames
+SOKAL_WINDOW = 5  # the window W >= 5 tau_int(W)
+
+
+# ---------------------------------------------------------------------------------------------
+# The runs of a folder
+
+def run_dump(folder, code):
+    """Where a code's run folder keeps its dump."""
+    return os.path.join(folder, "lammps.dump" if code == "lammps" else os.path.join(f"granular_{code}", "dump.lammpstrj"))
+
+
+def run_dt(folder, code):
+    """The run's time step [s]: its own config.json (granular) or the bank's (LAMMPS runs the bank's dt)."""
+    for rel in ([] if code == "lammps" else [f"granular_{code}"]) + ["bank"]:
+        path = os.path.join(folder, rel, "config.json")
+        if os.path.exists(path):
+            return float(load_json(path)["dt"])
+    raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take the time step from")
+
+
+def find_runs(root, codes=CODES, unfinished=False):
+    """The runs under root/<state>/r<k>/<code>/ that have a dump (finished ones only, unless
+    unfinished): dicts of state, realisation, code, folder, dump, dt, finished."""
+    if not os.path.isdir(root):
+        raise ValueError(f"runs folder {root!r} does not exist (want RUNS_DIR/<state>/r<k>/<code>/)")
+    runs = []
+    for state in sorted(os.listdir(root)):
+        for real in sorted(os.listdir(os.path.join(root, state))) if os.path.isdir(os.path.join(root, state)) else []:
+            if not (real.startswith("r") and real[1:].isdigit()):
+                continue
+            for code in codes:
+                folder = os.path.join(root, state, real, code)
+                finished = os.path.exists(os.path.join(folder, "timing.json"))
+                if os.path.exists(run_dump(folder, code)) and (finished or unfinished):
+                    runs.append({"state": state, "realisation": int(real[1:]), "code": code, "folder": folder,
+                                 "dump": run_dump(folder, code), "dt": run_dt(folder, code), "finished": finished})
+    if not runs:
+        raise ValueError(f"no {'' if unfinished else 'finished '}run under {root!r} "
+                         f"(want <state>/r<k>/<code>/ with code in {', '.join(codes)}"
+                         f"{'' if unfinished else ' and its timing.json; --unfinished reads runs still going'})")
+    return runs
+
+
+def read_frames(path, finished=True):
+    """The frames (step, columns, box) of a dump. A run still going may end in a frame being
+    written: its complete frames are kept but the last one (it may hold a cut number)."""
+    frames = []
+    try:
+        for frame in read_dump(path):
+            frames.append(frame)
+    except ValueError:
+        if finished:
+            raise
+    return frames if finished else frames[:-1]
+
+
+# ---------------------------------------------------------------------------------------------
+# One frame
+
+def box_sides(box):
+    """(Lx, Ly) of a dump's box."""
+    return box[0][1] - box[0][0], box[1][1] - box[1][0]
+
+
+def hexatic_order(columns, box, hexatic):
+    """Psi6 and local Psi6 of the large spheres on xy (hexatic: a granular.Hexatic)."""
+    large = columns["type"].astype(int) == 1
+    if large.sum() < 3:
+        raise ValueError(f"a frame holds {int(large.sum())} large spheres (type 1); Psi6 needs at least 3")
+    (xlo, _), (ylo, _) = box[0], box[1]
+    lx, ly = box_sides(box)
+    xy = np.column_stack([np.mod(columns["x"][large] - xlo, lx), np.mod(columns["y"][large] - ylo, ly)])
+    hexatic.compute(box=(lx, ly), points=xy)
+    return {"psi6": float(hexatic.order), "psi6_local": float(hexatic.local_order)}
+
+
+def contact_numbers(columns, box):
+    """Large-large (2 n_ll / N_l) and large-small (n_ls / N_l) contacts per large sphere."""
+    t = columns["type"].astype(int)
+    n_large = int(np.count_nonzero(t == 1))
+    (xlo, _), (ylo, _) = box[0], box[1]
+    pairs = contact_pairs(columns["x"] - xlo, columns["y"] - ylo, columns["z"], columns["radius"], box_sides(box))
+    kinds = t[pairs]
+    ll = int(np.count_nonzero((kinds == 1).all(axis=1)))
+    ls = int(np.count_nonzero((kinds == 1).any(axis=1) & (kinds == 2).any(axis=1)))
+    return {"ll_contacts": 2.0 * ll / n_large if n_large else math.nan,
+            "ls_contacts": ls / n_large if n_large else math.nan}
+
+
+def species_temperatures(columns):
+    """T_h_<species> and T_z_<species> (NaN for a species absent from the frame)."""
+    t = columns["type"].astype(int)
+    out = {}
+    for name, ty in SPECIES:
+        s = t == ty
+        th, tz = temperatures(columns["vx"][s], columns["vy"][s], columns["vz"][s]) if s.any() else (math.nan, math.nan)
+        out[f"T_h_{name}"], out[f"T_z_{name}"] = float(th), float(tz)
+    return out
+
+
+def frame_observables(columns, box, hexatic):
+    """The observables of one frame (module docstring)."""
+    return {**hexatic_order(columns, box, hexatic), **contact_numbers(columns, box), **species_temperatures(columns)}
+
+
+def new_hexatic():
+    """granular.Hexatic without its null (only Psi6 itself is used): needs the compiled module."""
+    import granular
+
+    return granular.Hexatic(null_draws=0)
+
+
+def run_frames(run, frames):
+    """The per-frame table of one run: state, code, realisation, step, t and the observables."""
+    hexatic = new_hexatic()
+    rows = []
+    for step, columns, box in frames:
+        row = {"state": run["state"], "code": run["code"], "realisation": run["realisation"], "step": step,
+               "t": step * run["dt"]}
+        row.update(frame_observables(columns, box, hexatic))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+# ---------------------------------------------------------------------------------------------
+# Statistics of one series
+
+def integrated_time(x, c=SOKAL_WINDOW):
+    """Sokal's integrated autocorrelation time of the series x, in samples (module docstring):
+    1/2 for uncorrelated samples; NaN for a constant series or fewer than 4 samples."""
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    d = x - x.mean()
+    var = float(d @ d) / n
+    if n < 4 or not var > 0:
+        return math.nan
+    rho = np.correlate(d, d, mode="full")[n - 1:] / (n * var)  # rho[t] = (1/N) sum d_i d_{i+t} / var
+    tau = 0.5
+    for w in range(1, n // 2):
+        tau += rho[w]
+        if w >= c * tau:
+            break
+    return max(float(tau), 0.5)
+
+
+def block_means(x, b):
+    """Means of consecutive blocks of b samples, the remainder dropped at the start."""
+    x = np.asarray(x, dtype=float)
+    n = len(x) // b
+    return x[len(x) - n * b:].reshape(n, b).mean(axis=1) if n else np.empty(0)
+
+
+def block_estimate(x, b):
+    """(mean, standard error, number of blocks) of x from its blocks of b samples."""
+    means = block_means(x, b)
+    return exact_mean(means), standard_error(means), len(means)
+
+
+def frame_interval(t):
+    """The spacing of a run's frames [s] (they must be evenly spaced)."""
+    dt = np.diff(np.asarray(t, dtype=float))
+    if len(dt) == 0 or not np.allclose(dt, dt[0], rtol=1e-6):
+        raise ValueError(f"frames are not evenly spaced (intervals {sorted(set(np.round(dt, 9)))[:4]} s)")
+    return float(dt[0])
+
+
+def block_frames(block, interval, x=None):
+    """A block length in frames: --block seconds, or (block 'auto') ceil(4 tau_int) of the series x."""
+    if block == "auto":
+        tau = integrated_time(x)
+        return max(1, math.ceil(AUTO_BLOCK_TAUS * tau)) if math.isfinite(tau) else 1
+    return max(1, round(block / interval))
+
+
+def settled_frames(run, t, settle, block):
+    """The mask of the frames at t >= settle, refused (ValueError naming the values) when they
+    hold fewer than two blocks of a fixed block length (for 'auto': fewer than 4 frames)."""
+    t = np.asarray(t, dtype=float)
+    if len(t) < 2:
+        raise ValueError(f"{run['folder']}: {len(t)} frame(s) in {run['dump']}; needs at least 4 after --settle")
+    interval = frame_interval(t)
+    keep = t >= settle - 1e-6 * interval
+    n = int(keep.sum())
+    need = 4 if block == "auto" else 2 * block_frames(block, interval)
+    if n < need:
+        what = "4 frames" if block == "auto" else f"two blocks of --block {block:g} s ({need // 2} frames of {interval:g} s)"
+        raise ValueError(f"{run['folder']}: {n} frames at t >= --settle {settle:g} s (frames up to t = {t.max():g} s); "
+                         f"needs at least {what}: lower --settle or --block, or wait for more frames")
+    return keep
+
+
+def run_values(run, table, settle, block):
+    """One row per observable of one run (mean, err, blocks, tau_int) from its frame table."""
+    keep = settled_frames(run, table["t"], settle, block)
+    interval = frame_interval(table["t"])
+    rows = []
+    for key in OBSERVABLES:
+        x = table[key].to_numpy(dtype=float)[keep]
+        b = block_frames(block, interval, x)
+        mean, err, n_blocks = block_estimate(x, b)
+        if n_blocks < 2:
+            raise ValueError(f"{run['folder']}: {key}: tau_int = {integrated_time(x):.3g} frames gives blocks of {b} "
+                             f"frames, {n_blocks} in {len(x)} frames after --settle {settle:g} s; needs 2 or more "
+                             f"(give --block SECONDS)")
+        tau = integrated_time(x) * interval
+        rows.append({"state": run["state"], "code": run["code"], "realisation": run["realisation"], "observable": key,
+                     "mean": mean, "err": err, "blocks": n_blocks, "block_s": b * interval,
+                     "frames": n_blocks * b, "t_from": float(table["t"][keep].iloc[len(x) - n_blocks * b]),
+                     "t_to": float(table["t"].max()), "tau_int_s": tau, "block_over_tau": b * interval / tau,
+                     "finished": run["finished"]})
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# Realisations pooled, and the gaps between codes
+
+def pooled(means, errs):
+    """(mean, err, err_within, err_between, chi2_dof, K) of K run values and their errors."""
+    means, errs = list(map(float, means)), list(map(float, errs))
+    k = len(means)
+    mean = exact_mean(means)
+    within = math.sqrt(math.fsum(e * e for e in errs)) / k if k else math.nan
+    between = standard_error(means)
+    err = max((e for e in (within, between) if math.isfinite(e)), default=math.nan)
+    ok = k >= 2 and all(e > 0 for e in errs)
+    chi2 = math.fsum((m - mean) ** 2 / e ** 2 for m, e in zip(means, errs)) / (k - 1) if ok else math.nan
+    return mean, err, within, between, chi2, k
+
+
+def code_rows(runs_table):
+    """kind 'code' rows: per state, code and observable, the realisations pooled."""
+    rows = []
+    for (state, code, key), g in runs_table.groupby(["state", "code", "observable"], sort=True):
+        g = g.sort_values("realisation")
+        mean, err, within, between, chi2, k = pooled(g["mean"], g["err"])
+        rows.append({"state": state, "kind": "code", "name": code, "observable": key, "value": mean, "err": err,
+                     "err_within": within, "err_between": between, "chi2_dof": chi2, "realisations": k,
+                     "realisation_ids": " ".join(str(r) for r in g["realisation"])})
+    return rows
+
+
+def gap_rows(codes):
+    """kind 'gap' rows: for each pair of codes present, gap = a - b, its error and z."""
+    rows = []
+    by = {(r["state"], r["name"], r["observable"]): r for r in codes}
+    for (state, a, key) in sorted(by):
+        for first, second in PAIRS:
+            if a != first or (state, second, key) not in by:
+                continue
+            ra, rb = by[(state, first, key)], by[(state, second, key)]
+            gap = ra["value"] - rb["value"]
+            err = math.hypot(ra["err"], rb["err"])
+            z = gap / err if err > 0 else math.nan
+            rows.append({"state": state, "kind": "gap", "name": f"{first}-{second}", "observable": key, "value": gap,
+                         "err": err, "z": z, "within_2sigma": bool(abs(z) <= 2) if math.isfinite(z) else None,
+                         "realisations": f"{ra['realisations']}/{rb['realisations']}"})
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# Tables
+
+def decimals(err):
+    """Decimals that show an error to two significant digits (0 for errors of 10 or more)."""
+    return max(0, 1 - math.floor(math.log10(err))) if math.isfinite(err) and err > 0 else None
+
+
+def format_pm(value, err, scale=1.0, signed=False):
+    """'value ± err', both to the error's second significant digit; the value alone (4 digits)
+    without an error."""
+    v, e = value * scale, err * scale
+    d = decimals(e)
+    sign = "+" if signed else ""
+    if d is None:
+        return f"{v:{sign}.4g}"
+    return f"{v:{sign}.{d}f} ± {e:.{d}f}"
+
+
+def markdown(summary):
+    """One table per state: the codes' values and the gaps, z in units of the gap's error
+    (bold beyond 2 sigma)."""
+    out = []
+    for state, s in summary.groupby("state", sort=True):
+        codes = [c for c in CODES if c in set(s.loc[s["kind"] == "code", "name"])]
+        pairs = [f"{a}-{b}" for a, b in PAIRS if f"{a}-{b}" in set(s.loc[s["kind"] == "gap", "name"])]
+        counts = {c: int(s[(s["kind"] == "code") & (s["name"] == c)]["realisations"].iloc[0]) for c in codes}
+        head = [f"{c} ({counts[c]} run{'s' * (counts[c] != 1)})" for c in codes] + [p.replace("-", " − ") for p in pairs]
+        out += [f"### {state}", "", "| observable | " + " | ".join(head) + " |", "|---" * (1 + len(head)) + "|"]
+        for key, (label, scale) in OBSERVABLES.items():
+            cells = []
+            for kind, names in (("code", codes), ("gap", pairs)):
+                for name in names:
+                    r = s[(s["kind"] == kind) & (s["name"] == name) & (s["observable"] == key)].iloc[0]
+                    cell = format_pm(r["value"], r["err"], scale, signed=kind == "gap")
+                    if kind == "gap" and math.isfinite(r["z"]):
+                        cell += f" ({r['z']:+.1f}σ)"
+                        cell = cell if abs(r["z"]) <= 2 else f"**{cell}**"
+                    cells.append(cell)
+            out.append(f"| {label} | " + " | ".join(cells) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
+def write_tables(out, frames, runs_table, summary):
+    os.makedirs(out, exist_ok=True)
+    frames.to_csv(os.path.join(out, "frames.csv"), index=False, float_format="%.9g")
+    runs_table.to_csv(os.path.join(out, "runs.csv"), index=False, float_format="%.6g")
+    summary.to_csv(os.path.join(out, "summary.csv"), index=False, float_format="%.6g")
+    text = markdown(summary)
+    with open(os.path.join(out, "summary.md"), "w") as f:
+        f.write(text)
+    return text
+
+
+# ---------------------------------------------------------------------------------------------
+# The command
+
+def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, log=None):
+    """(frames, runs table, summary) of every run under root (module docstring)."""
+    runs = find_runs(root, codes, unfinished)
+    frames, rows = [], []
+    for run in runs:
+        dump_frames = read_frames(run["dump"], run["finished"])
+        settled_frames(run, [step * run["dt"] for step, _, _ in dump_frames], settle, block)  # refuse before the work
+        table = run_frames(run, dump_frames)
+        frames.append(table)
+        rows += run_values(run, table, settle, block)
+        if log:
+            print(f"{run['folder']}: {len(table)} frames to t = {table['t'].max():g} s"
+                  f"{'' if run['finished'] else ' (still running)'}", file=log)
+    runs_table = pd.DataFrame(rows)
+    codes_found = code_rows(runs_table)
+    summary = pd.DataFrame(codes_found + gap_rows(codes_found))
+    return pd.concat(frames, ignore_index=True), runs_table, summary
+
+
+def block_option(text):
+    """--block: seconds (> 0) or 'auto'."""
+    import argparse
+
+    if text == "auto":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is neither a number of seconds nor 'auto'") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text} must be > 0 seconds, or 'auto'")
+    return value
+
+
+def add_arguments(p):
+    from .options import nonnegative_float
+
+    p.add_argument("runs", help="folder of <state>/r<k>/<code>/ runs (banked_state.py --out)")
+    p.add_argument("--out", required=True, help="folder for frames.csv, runs.csv, summary.csv and summary.md")
+    p.add_argument("--settle", type=nonnegative_float, default=1.0, help="frames before this time are dropped [s] (default 1)")
+    p.add_argument("--block", type=block_option, default=2.0,
+                   help="block length [s], or 'auto': ceil(4 tau_int) frames per run and observable (default 2)")
+    p.add_argument("--codes", nargs="+", choices=CODES, default=list(CODES), help="codes to read (default: all three)")
+    p.add_argument("--unfinished", action="store_true",
+                   help="also read runs without timing.json (their complete frames; the last one is dropped)")
+
+
+def run(args):
+    try:
+        frames, runs_table, summary = analyse(args.runs, args.settle, args.block, tuple(args.codes), args.unfinished,
+                                              log=sys.stderr)
+    except ValueError as err:
+        print(f"granular.study dense: {err}", file=sys.stderr)
+        return 2
+    print(write_tables(args.out, frames, runs_table, summary))
+    return 0
