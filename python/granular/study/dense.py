@@ -207,7 +207,8 @@ def integrated_time(x, c=SOKAL_WINDOW):
     var = float(d @ d) / n
     if n < 4 or not var > 0:
         return math.nan
-    rho = np.correlate(d, d, mode="full")[n - 1:] / (n * var)  # rho[t] = (1/N) sum d_i d_{i+t} / var
+    f = np.fft.rfft(d, 2 * n)  # zero-padded: the circular correlation is the linear one
+    rho = np.fft.irfft(f * np.conj(f), 2 * n)[:n] / (n * var)  # rho[t] = (1/N) sum_i d_i d_{i+t} / var
     tau = 0.5
     for w in range(1, n // 2):
         tau += rho[w]
@@ -325,8 +326,7 @@ def gap_rows(codes):
             err = math.hypot(ra["err"], rb["err"])
             z = gap / err if err > 0 else math.nan
             rows.append({"state": state, "kind": "gap", "name": f"{first}-{second}", "observable": key, "value": gap,
-                         "err": err, "z": z, "within_2sigma": bool(abs(z) <= 2) if math.isfinite(z) else None,
-                         "realisations": f"{ra['realisations']}/{rb['realisations']}"})
+                         "err": err, "z": z, "within_2sigma": bool(abs(z) <= 2) if math.isfinite(z) else None})
     return rows
 
 
@@ -340,12 +340,12 @@ def decimals(err):
 
 def format_pm(value, err, scale=1.0, signed=False):
     """'value ± err', both to the error's second significant digit; the value alone (4 digits)
-    without an error."""
+    without an error (and with ' ± 0' for an error of exactly 0)."""
     v, e = value * scale, err * scale
     d = decimals(e)
     sign = "+" if signed else ""
     if d is None:
-        return f"{v:{sign}.4g}"
+        return f"{v:{sign}.4g}" + (" ± 0" if e == 0 else "")
     return f"{v:{sign}.{d}f} ± {e:.{d}f}"
 
 
@@ -404,7 +404,16 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, log=None
     runs_table = pd.DataFrame(rows)
     codes_found = code_rows(runs_table)
     summary = pd.DataFrame(codes_found + gap_rows(codes_found))
-    return pd.concat(frames, ignore_index=True), runs_table, summary
+    return pd.concat(frames, ignore_index=True), runs_table, in_table_order(summary)
+
+
+def in_table_order(summary):
+    """Rows by state, then the codes and the pairs in the order of CODES and PAIRS, then the
+    observables in the order of OBSERVABLES."""
+    names = list(CODES) + [f"{a}-{b}" for a, b in PAIRS]
+    key = {"name": names.index, "observable": list(OBSERVABLES).index}
+    return summary.sort_values(["state", "name", "observable"], key=lambda c: c.map(key[c.name]) if c.name in key else c,
+                               kind="stable").reset_index(drop=True)
 
 
 def block_option(text):
@@ -442,5 +451,8 @@ def run(args):
     except ValueError as err:
         print(f"granular.study dense: {err}", file=sys.stderr)
         return 2
+    except ImportError as err:  # Psi6 needs the compiled module
+        print(f"granular.study dense: {err}", file=sys.stderr)
+        return 1
     print(write_tables(args.out, frames, runs_table, summary))
     return 0
