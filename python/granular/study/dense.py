@@ -19,14 +19,15 @@ Per frame (every frame of the dump, t = step dt):
   T_h_<sp>, T_z_<sp>  (var vx + var vy) / 2 and var vz of species sp = large, small, its mean
                velocity subtracted (observables.temperatures, as common.frame_observables)
 
-Per run: the frames with t >= --settle (default 1 s) are cut into consecutive blocks of
---block seconds (default 2 s; the remainder is dropped at the start, so the blocks end at the
-last frame). The run's value is the mean of its block means, its error the standard error of the
-block means (stats.standard_error). With --block auto each observable of each run gets blocks of
-ceil(4 tau_int) frames, tau_int the integrated autocorrelation time (Sokal's estimator, below):
-adjacent block means of an AR(1) series are then correlated by about tau_int / (2 b) = 1/8.
-Every run also reports tau_int (seconds) and the ratio block / tau_int, so that a fixed block
-shorter than a few tau_int shows.
+Per run: the frames with t >= --settle (default 1 s), and t <= --until where given, are cut
+into consecutive blocks of --block seconds (default 2 s; the remainder is dropped at the start,
+so the blocks end at the last frame). The run's value is the mean of its block means, its error
+the standard error of the block means (stats.standard_error). With --block auto each observable
+of each run gets blocks of ceil(4 tau_int) frames, tau_int the integrated autocorrelation time
+(Sokal's estimator, below): adjacent block means of an AR(1) series are then correlated by about
+tau_int / (2 b) = 1/8. Every run also reports tau_int (seconds) and the ratio block / tau_int,
+so that a fixed block shorter than a few tau_int shows. A run still going (--unfinished) that
+holds too few frames yet is left out, and said so.
 
 Per code (realisations pooled, K runs): the mean of the run values, with
   err_within  = sqrt(sum_k err_k^2) / K      (the runs' own block errors),
@@ -388,19 +389,35 @@ def write_tables(out, frames, runs_table, summary):
 # ---------------------------------------------------------------------------------------------
 # The command
 
-def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, log=None):
-    """(frames, runs table, summary) of every run under root (module docstring)."""
-    runs = find_runs(root, codes, unfinished)
-    frames, rows = [], []
-    for run in runs:
-        dump_frames = read_frames(run["dump"], run["finished"])
+def run_table(run, settle, block, until, log):
+    """The frame table of one run, frames after until dropped; None for a run still going that
+    is too short yet (said on log), a refusal (ValueError) for a finished one."""
+    dump_frames = [f for f in read_frames(run["dump"], run["finished"]) if f[0] * run["dt"] <= until * (1 + 1e-9)]
+    try:
         settled_frames(run, [step * run["dt"] for step, _, _ in dump_frames], settle, block)  # refuse before the work
-        table = run_frames(run, dump_frames)
-        frames.append(table)
-        rows += run_values(run, table, settle, block)
+    except ValueError as err:
+        if run["finished"]:
+            raise
         if log:
-            print(f"{run['folder']}: {len(table)} frames to t = {table['t'].max():g} s"
-                  f"{'' if run['finished'] else ' (still running)'}", file=log)
+            print(f"left out (still running): {err}", file=log)
+        return None
+    table = run_frames(run, dump_frames)
+    if log:
+        print(f"{run['folder']}: {len(table)} frames to t = {table['t'].max():g} s"
+              f"{'' if run['finished'] else ' (still running)'}", file=log)
+    return table
+
+
+def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, log=None):
+    """(frames, runs table, summary) of every run under root (module docstring)."""
+    frames, rows = [], []
+    for run in find_runs(root, codes, unfinished):
+        table = run_table(run, settle, block, until, log)
+        if table is not None:
+            frames.append(table)
+            rows += run_values(run, table, settle, block)
+    if not rows:
+        raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     runs_table = pd.DataFrame(rows)
     codes_found = code_rows(runs_table)
     summary = pd.DataFrame(codes_found + gap_rows(codes_found))
@@ -432,7 +449,7 @@ def block_option(text):
 
 
 def add_arguments(p):
-    from .options import nonnegative_float
+    from .options import nonnegative_float, positive_float
 
     p.add_argument("runs", help="folder of <state>/r<k>/<code>/ runs (banked_state.py --out)")
     p.add_argument("--out", required=True, help="folder for frames.csv, runs.csv, summary.csv and summary.md")
@@ -441,13 +458,16 @@ def add_arguments(p):
                    help="block length [s], or 'auto': ceil(4 tau_int) frames per run and observable (default 2)")
     p.add_argument("--codes", nargs="+", choices=CODES, default=list(CODES), help="codes to read (default: all three)")
     p.add_argument("--unfinished", action="store_true",
-                   help="also read runs without timing.json (their complete frames; the last one is dropped)")
+                   help="also read runs without timing.json (their complete frames but the last; a run too short yet "
+                        "is left out)")
+    p.add_argument("--until", type=positive_float, default=math.inf,
+                   help="frames after this time are dropped [s] (default: none), e.g. to compare codes over one span")
 
 
 def run(args):
     try:
         frames, runs_table, summary = analyse(args.runs, args.settle, args.block, tuple(args.codes), args.unfinished,
-                                              log=sys.stderr)
+                                              args.until, log=sys.stderr)
     except ValueError as err:
         print(f"granular.study dense: {err}", file=sys.stderr)
         return 2

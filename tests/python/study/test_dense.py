@@ -270,10 +270,18 @@ def test_unfinished_runs_are_read_on_request_without_their_last_frame(tmp_path, 
     needs_core()
     root = tmp_path / "runs"
     write_run(str(root), "s", 0, "lammps", 12, seed=1, finished=False)
-    rc, _, err = study("dense", root, "--out", tmp_path / "out", "--settle", "0", "--block", "0.5", "--unfinished")
+    write_run(str(root), "s", 1, "lammps", 3, seed=2, finished=False)  # too short yet: left out
+    write_run(str(root), "s", 0, "skip", 30, seed=3)
+    args = ("dense", root, "--out", tmp_path / "out", "--settle", "0", "--block", "0.5")
+    rc, _, err = study(*args, "--unfinished", "--until", "1.2")
     assert rc == 0, err
-    assert "still running" in err
-    assert pd.read_csv(tmp_path / "out" / "frames.csv")["t"].max() == pytest.approx(1.1)
+    assert "r0/lammps: 11 frames to t = 1.1 s (still running)" in err
+    assert "left out (still running)" in err and "r1/lammps: 2 frames" in err
+    frames = pd.read_csv(tmp_path / "out" / "frames.csv")
+    assert frames.groupby("code")["t"].max().to_dict() == pytest.approx({"lammps": 1.1, "skip": 1.2})
+    assert set(pd.read_csv(tmp_path / "out" / "runs.csv")["finished"]) == {True, False}
+    rc, _, err = study(*args)  # without --unfinished: the finished skip run alone
+    assert rc == 0 and set(pd.read_csv(tmp_path / "out" / "runs.csv")["code"]) == {"skip"}
 
 
 def test_refusals(tmp_path, study):
@@ -293,4 +301,8 @@ def test_refusals(tmp_path, study):
         assert rc == 2 and bad in err
     rc, _, err = study("dense", root, "--out", tmp_path / "out", "--settle", "-1")
     assert rc == 2 and "-1" in err
+    rc, _, err = study("dense", root, "--out", tmp_path / "out", "--until", "0")
+    assert rc == 2 and "0 must be > 0" in err
+    rc, _, err = study("dense", root, "--out", tmp_path / "out", "--until", "2", "--settle", "1.5", "--block", "1")
+    assert rc == 2 and "6 frames at t >= --settle 1.5 s (frames up to t = 2 s)" in err  # the step run, cut at 2 s
     assert not (tmp_path / "out").exists()
