@@ -29,6 +29,17 @@ tau_int / (2 b) = 1/8. Every run also reports tau_int (seconds) and the ratio bl
 so that a fixed block shorter than a few tau_int shows. A run still going (--unfinished) that
 holds too few frames yet is left out, and said so.
 
+The frames strobe the drive: T_z, the contacts and the heights follow the phase of the wall
+(T_z of the large spheres by a factor 4 over a cycle), and a frame interval of 0.1 s is 14.165
+drive periods, so the phase comes back to within 0.011 of a period every 6 frames. A block that
+is not a whole number of such phase cycles holds the phases in other proportions than its
+neighbours, which adds their modulation to the scatter of the block means (the error of T_z
+small in a 10 s skip run of the dense state: 0.64e-3 m^2/s^2 with blocks of 2 s, 0.12e-3 with
+blocks of 1.8 s). So a block is a whole number of phase cycles, the
+one nearest to --block (2 s: 18 frames, 1.8 s), as docs/lammps-crosscheck.md's protocol cuts
+blocks of whole periods; the drive frequency is the run's config.json omega. --no-phase-align
+takes --block as it is. All codes dump on the same steps, so they see the same phases.
+
 Per code (realisations pooled, K runs): the mean of the run values, with
   err_within  = sqrt(sum_k err_k^2) / K      (the runs' own block errors),
   err_between = stdev(run values) / sqrt(K)  (the scatter of the realisations; K >= 2),
@@ -72,6 +83,7 @@ OBSERVABLES = {
     "T_z_small": ("T_z small (1e-3 m^2/s^2)", 1e3),
 }
 AUTO_BLOCK_TAUS = 4  # --block auto: blocks of ceil(4 tau_int) frames
+PHASE_TOLERANCE = 0.02  # of a drive period: frames this close in phase count as the same phase
 SOKAL_WINDOW = 5  # the window W >= 5 tau_int(W)
 
 
@@ -83,12 +95,14 @@ def run_dump(folder, code):
     return os.path.join(folder, "lammps.dump" if code == "lammps" else os.path.join(f"granular_{code}", "dump.lammpstrj"))
 
 
-def run_dt(folder, code):
-    """The run's time step [s]: its own config.json (granular) or the bank's (LAMMPS runs the bank's dt)."""
+def run_config(folder, code):
+    """The run's time step [s] and drive frequency Omega [rad/s] (None where not recorded): from
+    its own config.json (granular) or the bank's (LAMMPS runs the bank's dt and drive)."""
     for rel in ([] if code == "lammps" else [f"granular_{code}"]) + ["bank"]:
         path = os.path.join(folder, rel, "config.json")
         if os.path.exists(path):
-            return float(load_json(path)["dt"])
+            config = load_json(path)
+            return float(config["dt"]), (float(config["omega"]) if "omega" in config else None)
     raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take the time step from")
 
 
@@ -106,8 +120,9 @@ def find_runs(root, codes=CODES, unfinished=False):
                 folder = os.path.join(root, state, real, code)
                 finished = os.path.exists(os.path.join(folder, "timing.json"))
                 if os.path.exists(run_dump(folder, code)) and (finished or unfinished):
+                    dt, omega = run_config(folder, code)
                     runs.append({"state": state, "realisation": int(real[1:]), "code": code, "folder": folder,
-                                 "dump": run_dump(folder, code), "dt": run_dt(folder, code), "finished": finished})
+                                 "dump": run_dump(folder, code), "dt": dt, "omega": omega, "finished": finished})
     if not runs:
         raise ValueError(f"no {'' if unfinished else 'finished '}run under {root!r} "
                          f"(want <state>/r<k>/<code>/ with code in {', '.join(codes)}"
@@ -239,12 +254,31 @@ def frame_interval(t):
     return float(dt[0])
 
 
-def block_frames(block, interval, x=None):
-    """A block length in frames: --block seconds, or (block 'auto') ceil(4 tau_int) of the series x."""
+def phase_cycle(interval, omega, tol=PHASE_TOLERANCE, most=60):
+    """The fewest frames n after which the drive's phase is back to within tol of a cycle,
+    |n interval Omega / 2 pi - round(...)| < tol (frames strobe the drive: 0.1 s is 14.165 periods,
+    so every 6th frame has nearly the same phase); 1 without Omega or without such an n <= most."""
+    if not omega:
+        return 1
+    for n in range(1, most + 1):
+        cycles = n * interval * omega / (2 * math.pi)
+        if abs(cycles - round(cycles)) < tol:
+            return n
+    return 1
+
+
+def block_frames(block, interval, x=None, cycle=1):
+    """A block length in frames, a whole number of phase cycles (cycle frames each): the nearest
+    to --block seconds, or (block 'auto') the first at or above ceil(4 tau_int) of the series x."""
     if block == "auto":
         tau = integrated_time(x)
-        return max(1, math.ceil(AUTO_BLOCK_TAUS * tau)) if math.isfinite(tau) else 1
-    return max(1, round(block / interval))
+        return cycle * max(1, math.ceil(AUTO_BLOCK_TAUS * tau / cycle)) if math.isfinite(tau) else cycle
+    return cycle * max(1, round(block / interval / cycle))
+
+
+def run_cycle(run, interval):
+    """The run's phase cycle in frames (1 where the drive is not known or not aligned to)."""
+    return phase_cycle(interval, run.get("omega"))
 
 
 def settled_frames(run, t, settle, block):
@@ -256,7 +290,7 @@ def settled_frames(run, t, settle, block):
     interval = frame_interval(t)
     keep = t >= settle - 1e-6 * interval
     n = int(keep.sum())
-    need = 4 if block == "auto" else 2 * block_frames(block, interval)
+    need = 4 if block == "auto" else 2 * block_frames(block, interval, cycle=run_cycle(run, interval))
     if n < need:
         what = "4 frames" if block == "auto" else f"two blocks of --block {block:g} s ({need // 2} frames of {interval:g} s)"
         raise ValueError(f"{run['folder']}: {n} frames at t >= --settle {settle:g} s (frames up to t = {t.max():g} s); "
@@ -271,7 +305,7 @@ def run_values(run, table, settle, block):
     rows = []
     for key in OBSERVABLES:
         x = table[key].to_numpy(dtype=float)[keep]
-        b = block_frames(block, interval, x)
+        b = block_frames(block, interval, x, run_cycle(run, interval))
         mean, err, n_blocks = block_estimate(x, b)
         if n_blocks < 2:
             raise ValueError(f"{run['folder']}: {key}: tau_int = {integrated_time(x):.3g} frames gives blocks of {b} "
@@ -282,7 +316,7 @@ def run_values(run, table, settle, block):
                      "mean": mean, "err": err, "blocks": n_blocks, "block_s": b * interval,
                      "frames": n_blocks * b, "t_from": float(table["t"][keep].iloc[len(x) - n_blocks * b]),
                      "t_to": float(table["t"].max()), "tau_int_s": tau, "block_over_tau": b * interval / tau,
-                     "finished": run["finished"]})
+                     "phase_cycle_frames": run_cycle(run, interval), "finished": run["finished"]})
     return rows
 
 
@@ -408,10 +442,11 @@ def run_table(run, settle, block, until, log):
     return table
 
 
-def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, log=None):
+def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, phase_align=True, log=None):
     """(frames, runs table, summary) of every run under root (module docstring)."""
     frames, rows = [], []
     for run in find_runs(root, codes, unfinished):
+        run["omega"] = run["omega"] if phase_align else None
         table = run_table(run, settle, block, until, log)
         if table is not None:
             frames.append(table)
@@ -455,11 +490,14 @@ def add_arguments(p):
     p.add_argument("--out", required=True, help="folder for frames.csv, runs.csv, summary.csv and summary.md")
     p.add_argument("--settle", type=nonnegative_float, default=1.0, help="frames before this time are dropped [s] (default 1)")
     p.add_argument("--block", type=block_option, default=2.0,
-                   help="block length [s], or 'auto': ceil(4 tau_int) frames per run and observable (default 2)")
+                   help="block length [s], or 'auto': ceil(4 tau_int) frames per run and observable; either "
+                        "rounded to whole cycles of the frames' drive phase (default 2: 1.8 s for 0.1 s frames)")
     p.add_argument("--codes", nargs="+", choices=CODES, default=list(CODES), help="codes to read (default: all three)")
     p.add_argument("--unfinished", action="store_true",
                    help="also read runs without timing.json (their complete frames but the last; a run too short yet "
                         "is left out)")
+    p.add_argument("--no-phase-align", dest="phase_align", action="store_false",
+                   help="blocks of exactly --block, not rounded to whole cycles of the frames' drive phase")
     p.add_argument("--until", type=positive_float, default=math.inf,
                    help="frames after this time are dropped [s] (default: none), e.g. to compare codes over one span")
 
@@ -467,7 +505,7 @@ def add_arguments(p):
 def run(args):
     try:
         frames, runs_table, summary = analyse(args.runs, args.settle, args.block, tuple(args.codes), args.unfinished,
-                                              args.until, log=sys.stderr)
+                                              args.until, args.phase_align, log=sys.stderr)
     except ValueError as err:
         print(f"granular.study dense: {err}", file=sys.stderr)
         return 2

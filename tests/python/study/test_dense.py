@@ -168,6 +168,19 @@ def test_block_means_drop_the_remainder_at_the_start():
     assert dense.block_frames("auto", 0.1, ar1(0.9, 4000, np.random.default_rng(2))[0]) >= 4 * 5
 
 
+def test_blocks_of_whole_phase_cycles_remove_a_strobed_modulation():
+    assert dense.phase_cycle(0.1, 890.0) == 6  # 0.1 s = 14.165 periods: 6 frames = 84.99
+    assert dense.phase_cycle(0.1, None) == 1
+    assert dense.block_frames(2.0, 0.1, cycle=6) == 18 and dense.block_frames(2.0, 0.1) == 20
+    assert dense.block_frames("auto", 0.1, np.random.default_rng(1).standard_normal(90), cycle=6) == 6
+    # a quantity modulated over the drive cycle, sampled every 0.1 s, with noise of s.d. 0.01
+    t = 0.1 * np.arange(1, 91)
+    x = 1 + 0.5 * np.cos(890.0 * t) + np.random.default_rng(4).normal(0, 0.01, len(t))
+    aligned, unaligned = dense.block_estimate(x, 18)[1], dense.block_estimate(x, 20)[1]
+    assert aligned < 2 * 0.01 / math.sqrt(len(t))  # the noise's own error, not the modulation's
+    assert unaligned > 5 * aligned
+
+
 def test_pooling_of_realisations_and_the_gaps():
     mean, err, within, between, chi2, k = dense.pooled([1.0, 2.0, 3.0], [0.1, 0.1, 0.1])
     assert (mean, k) == (2.0, 3)
