@@ -167,6 +167,11 @@ if(GRANULAR_PYTHON_EXECUTABLE)
             ${GRANULAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
             --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/study)
   set_tests_properties(python_pytest PROPERTIES TIMEOUT 900)
+  # The study tools' tests that need the compiled module (Psi6 of the dense-state comparison).
+  add_test(NAME python_study_dense
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+            ${GRANULAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python/study/test_dense.py)
+  set_tests_properties(python_study_dense PROPERTIES TIMEOUT 300 LABELS python)
 endif()
 
 # The headers' shape: no function in include/ longer than 60 lines (a text scan, itself tested).
