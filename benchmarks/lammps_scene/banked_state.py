@@ -15,8 +15,9 @@ state of a long run), for the statistics of docs/lammps-crosscheck.md ("Dense st
      --t-run simulated seconds and dump on the same steps, every --dump-every steps.
   4. timing.json: wall and CPU (user + system) seconds, and both per simulated second, for each
      code, with the machine and its load (CPU seconds are the figure to plan with on a shared
-     machine). Observables come from the dumps (structure_analysis --type 1 for
-     Psi6; common.frame_observables for temperatures and contacts).
+     machine). The observables and their comparison with errors come from the dumps:
+     `PYTHONPATH=build/python /usr/bin/python3 -m granular.study dense RUNS --out DIR`, for
+     RUNS/<state>/r<k>/<code>/ = this script's --out of each realisation and code.
 
 Usage:
   /usr/bin/python3 benchmarks/lammps_scene/banked_state.py BANK --out DIR [--t-run 0.05]
