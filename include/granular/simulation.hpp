@@ -254,6 +254,7 @@ public:
   /// state of the other engine is converted once (the skip engine's begin or hand_over).
   template <class Archive>
   void load(Archive& a) {
+    if constexpr (can_skip_free_flight) skip_pairs_.stale(); // first: a load that throws leaves no stale view
     std::uint64_t n;
     a.get(n);
     if (n != st_.p.size())
@@ -267,7 +268,6 @@ public:
     a.get(flags);
     load_ids(a, flags & 2);
     if constexpr (can_skip_free_flight) {
-      skip_pairs_.stale();
       // A state of the step engine continued with skipping: the first run() starts the skip
       // engine from it (everyone awake, the touching pairs' histories taken from the list), as
       // it does for a new scene. On the step engine the skip state is not kept.

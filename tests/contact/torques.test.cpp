@@ -103,6 +103,10 @@ TEST_CASE("torques: parts without history store nothing, a lone part is the mode
   STATIC_REQUIRE(std::is_same_v<contact_law<hertz, tsuji_damping, mindlin, stateless>::history_type, vec3>);
   STATIC_REQUIRE(sizeof(both::history_type) == 3 * sizeof(vec3));
   STATIC_REQUIRE(!torques<no_rolling>::has_torque);
+  // Two parts of one empty history type store nothing either, next to a part with data.
+  using repeated = torques<spring_dashpot_rolling, no_rolling, no_rolling>;
+  STATIC_REQUIRE(sizeof(repeated::history_type) == sizeof(spring_dashpot_rolling::history_type));
+  STATIC_REQUIRE(sizeof(torques<no_rolling, no_rolling>::history_type) == 1);
   using lone = contact_law<hertz, tsuji_damping, mindlin, torques<constant_torque_rolling>>;
   const auto p = spinning_pair(10);
   material m;

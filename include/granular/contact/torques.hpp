@@ -30,17 +30,21 @@ struct torques_part {
   using type = Part;
 };
 
-/// Value K of a part list: an empty, non-final V is a base (no storage), any other a member.
-template <std::size_t K, class V, bool = std::is_empty_v<V> && !std::is_final_v<V>>
+/// Value K of a part list: an empty V is no storage at all, any other a member. An empty V is
+/// not a base either: two parts with the same empty type would be two bases of one type, which
+/// may not share an address, and would grow the list next to a part that has data.
+template <std::size_t K, class V, bool = std::is_empty_v<V>>
 struct part_slot {
   V value;
   V& get() { return value; }
   const V& get() const { return value; }
 };
 template <std::size_t K, class V>
-struct part_slot<K, V, true> : V {
-  V& get() { return *this; }
-  const V& get() const { return *this; }
+struct part_slot<K, V, true> {
+  static V& get() { // an empty value has no state: one instance serves every list
+    static V none{};
+    return none;
+  }
 };
 
 template <std::size_t K, class V>

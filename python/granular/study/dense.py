@@ -448,9 +448,18 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
     for run in find_runs(root, codes, unfinished):
         run["omega"] = run["omega"] if phase_align else None
         table = run_table(run, settle, block, until, log)
-        if table is not None:
-            frames.append(table)
-            rows += run_values(run, table, settle, block)
+        if table is None:
+            continue
+        try:
+            values = run_values(run, table, settle, block)
+        except ValueError as err:  # --block auto on a run still too short: left out, as above
+            if run["finished"]:
+                raise
+            if log:
+                print(f"left out (still running): {err}", file=log)
+            continue
+        frames.append(table)
+        rows += values
     if not rows:
         raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     runs_table = pd.DataFrame(rows)
