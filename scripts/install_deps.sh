@@ -8,7 +8,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libeigen3-dev libboost-dev libfftw3-dev libcairo2-dev
       catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
-      python3 python3-dev python3-numpy python3-matplotlib python3-pandas python3-pytest python3-yaml
+      python3 python3-dev python3-numpy python3-matplotlib python3-pandas python3-scipy python3-pytest python3-yaml
       pybind11-dev python3-pybind11
       snakemake slurm-wlm munge)
 [[ "${1:-}" == "--with-lammps" ]] && pkgs+=(lammps)

@@ -46,8 +46,12 @@ Per code (realisations pooled, K runs): the mean of the run values, with
   err         = the larger of the two (the rule of docs/lammps-crosscheck.md's protocol), and
   chi2_dof    = sum_k (m_k - m)^2 / err_k^2 / (K - 1): about 1 when the block errors explain the
                scatter of the realisations.
+  dof         = its degrees of freedom: K - 1 when err is err_between, else sum_k (blocks_k - 1).
 Per pair of codes (a, b): gap = m_a - m_b, err = sqrt(err_a^2 + err_b^2) (independent runs),
-z = gap / err, within_2sigma = |z| <= 2.
+z = gap / err, dof by Welch and Satterthwaite (Welch 1947, Biometrika 34, 28),
+dof = err^4 / (err_a^4 / dof_a + err_b^4 / dof_b), and the two-sided p of Student's t with dof
+degrees of freedom; agree_95 = p >= 0.05 (with one run of a code and five blocks, dof ~ 4, so the
+95 % bound is 2.8 err rather than the normal 2 err).
 
 Outputs in --out: frames.csv (every frame of every run), runs.csv (per run and observable),
 summary.csv (kind "code": per code; kind "gap": per pair), summary.md (one table per state).
@@ -62,6 +66,7 @@ import sys
 
 import numpy as np
 import pandas as pd
+from scipy import stats as scipy_stats
 
 from .dump import read_dump
 from .observables import contact_pairs, temperatures
@@ -336,14 +341,36 @@ def pooled(means, errs):
     return mean, err, within, between, chi2, k
 
 
+def pooled_dof(k, err, between, blocks):
+    """Degrees of freedom of a pooled error: K - 1 when it is the realisations' scatter, else
+    those of the runs' block errors, sum_k (blocks_k - 1)."""
+    if k >= 2 and err == between:
+        return k - 1
+    return int(sum(int(b) - 1 for b in blocks))
+
+
+def welch_dof(err_a, dof_a, err_b, dof_b):
+    """Welch-Satterthwaite degrees of freedom of sqrt(err_a^2 + err_b^2)."""
+    den = (err_a ** 4 / dof_a if dof_a > 0 else math.inf) + (err_b ** 4 / dof_b if dof_b > 0 else math.inf)
+    return (err_a ** 2 + err_b ** 2) ** 2 / den if den > 0 else math.nan
+
+
+def two_sided_p(z, dof):
+    """Two-sided p of Student's t with dof degrees of freedom (NaN where either is not finite)."""
+    if not (math.isfinite(z) and math.isfinite(dof) and dof > 0):
+        return math.nan
+    return float(2 * scipy_stats.t.sf(abs(z), dof))
+
+
 def code_rows(runs_table):
     """kind 'code' rows: per state, code and observable, the realisations pooled."""
     rows = []
     for (state, code, key), g in runs_table.groupby(["state", "code", "observable"], sort=True):
         g = g.sort_values("realisation")
         mean, err, within, between, chi2, k = pooled(g["mean"], g["err"])
+        dof = pooled_dof(k, err, between, g["blocks"])
         rows.append({"state": state, "kind": "code", "name": code, "observable": key, "value": mean, "err": err,
-                     "err_within": within, "err_between": between, "chi2_dof": chi2, "realisations": k,
+                     "err_within": within, "err_between": between, "chi2_dof": chi2, "realisations": k, "dof": dof,
                      "realisation_ids": " ".join(str(r) for r in g["realisation"])})
     return rows
 
@@ -360,8 +387,11 @@ def gap_rows(codes):
             gap = ra["value"] - rb["value"]
             err = math.hypot(ra["err"], rb["err"])
             z = gap / err if err > 0 else math.nan
+            dof = welch_dof(ra["err"], ra["dof"], rb["err"], rb["dof"])
+            p = two_sided_p(z, dof)
             rows.append({"state": state, "kind": "gap", "name": f"{first}-{second}", "observable": key, "value": gap,
-                         "err": err, "z": z, "within_2sigma": bool(abs(z) <= 2) if math.isfinite(z) else None})
+                         "err": err, "z": z, "dof": dof, "p": p,
+                         "agree_95": bool(p >= 0.05) if math.isfinite(p) else None})
     return rows
 
 
@@ -385,8 +415,8 @@ def format_pm(value, err, scale=1.0, signed=False):
 
 
 def markdown(summary):
-    """One table per state: the codes' values and the gaps, z in units of the gap's error
-    (bold beyond 2 sigma)."""
+    """One table per state: the codes' values and the gaps, z in units of the gap's error and
+    Student's two-sided p (bold below 0.05)."""
     out = []
     for state, s in summary.groupby("state", sort=True):
         codes = [c for c in CODES if c in set(s.loc[s["kind"] == "code", "name"])]
@@ -401,8 +431,8 @@ def markdown(summary):
                     r = s[(s["kind"] == kind) & (s["name"] == name) & (s["observable"] == key)].iloc[0]
                     cell = format_pm(r["value"], r["err"], scale, signed=kind == "gap")
                     if kind == "gap" and math.isfinite(r["z"]):
-                        cell += f" ({r['z']:+.1f}σ)"
-                        cell = cell if abs(r["z"]) <= 2 else f"**{cell}**"
+                        cell += f" ({r['z']:+.1f}σ, p {r['p']:.2g})" if math.isfinite(r["p"]) else f" ({r['z']:+.1f}σ)"
+                        cell = f"**{cell}**" if r["agree_95"] is False else cell
                     cells.append(cell)
             out.append(f"| {label} | " + " | ".join(cells) + " |")
         out.append("")

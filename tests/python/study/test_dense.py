@@ -11,6 +11,7 @@ import os
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats as scipy_stats
 from scipy.signal import lfilter
 
 from granular.study import dense
@@ -190,7 +191,8 @@ def test_pooling_of_realisations_and_the_gaps():
     assert chi2 == pytest.approx((1 + 0 + 1) / 0.01 / 2)
     mean, err, within, between, chi2, k = dense.pooled([0.5], [0.02])
     assert (mean, err, within, k) == (0.5, 0.02, 0.02, 1) and math.isnan(between) and math.isnan(chi2)
-    runs = pd.DataFrame([{"state": "s", "code": c, "realisation": r, "observable": "psi6", "mean": v, "err": 0.01}
+    runs = pd.DataFrame([{"state": "s", "code": c, "realisation": r, "observable": "psi6", "mean": v, "err": 0.01,
+                          "blocks": 5}
                          for c, vals in (("lammps", (0.80, 0.80)), ("skip", (0.70, 0.70)), ("step", (0.74, 0.76)))
                          for r, v in enumerate(vals)])
     codes = dense.code_rows(runs)
@@ -198,10 +200,27 @@ def test_pooling_of_realisations_and_the_gaps():
     assert set(gaps) == {"lammps-skip", "lammps-step", "step-skip"}
     assert gaps["lammps-skip"]["value"] == pytest.approx(0.10)
     assert gaps["lammps-skip"]["err"] == pytest.approx(math.hypot(0.01 / math.sqrt(2), 0.01 / math.sqrt(2)))
-    assert gaps["lammps-skip"]["within_2sigma"] is False
-    assert gaps["step-skip"]["value"] == pytest.approx(0.05)
+    assert gaps["lammps-skip"]["agree_95"] is False
+    # lammps and skip: scatter 0 < within, so dof = 2 runs x 4 = 8 each; Welch: 16 for equal errors
+    assert gaps["lammps-skip"]["dof"] == pytest.approx(16)
+    assert gaps["lammps-skip"]["p"] == pytest.approx(2 * scipy_stats.t.sf(0.10 / gaps["lammps-skip"]["err"], 16))
     step = next(c for c in codes if c["name"] == "step")
+    assert gaps["step-skip"]["value"] == pytest.approx(0.05)
     assert step["err"] == pytest.approx(0.01)  # between: stdev 0.01414 / sqrt 2 = 0.01 > within 0.00707
+    assert step["dof"] == 1  # its error is the scatter of 2 realisations
+
+
+def test_student_t_gap_test_against_textbook_values():
+    # t_{0.975} = 2.776 at 4 dof, 2.228 at 10, 1.960 for the normal: p = 0.05 there
+    assert dense.two_sided_p(2.7764451, 4) == pytest.approx(0.05, rel=1e-6)
+    assert dense.two_sided_p(2.2281389, 10) == pytest.approx(0.05, rel=1e-6)
+    assert dense.two_sided_p(1.959964, 1e9) == pytest.approx(0.05, rel=1e-5)
+    assert math.isnan(dense.two_sided_p(math.nan, 4)) and math.isnan(dense.two_sided_p(1.0, 0))
+    # Welch-Satterthwaite: equal errors and dof add; one dominant error keeps its own dof
+    assert dense.welch_dof(1.0, 4, 1.0, 4) == pytest.approx(8)
+    assert dense.welch_dof(1.0, 4, 1e-3, 100) == pytest.approx(4, rel=1e-5)
+    assert dense.pooled_dof(3, 0.2, 0.2, [5, 5, 5]) == 2  # the scatter of 3 runs
+    assert dense.pooled_dof(3, 0.3, 0.2, [5, 5, 5]) == 12  # the block errors, 3 x (5 - 1)
 
 
 def test_format_shows_the_error_to_two_digits():
