@@ -111,18 +111,20 @@ struct simulation_state {
   real time() const { return s.t0 + static_cast<real>(n) * s.dt; }
 
   /// Raw, non-aliasing pointers to the fields the integrator touches.
-  view_type view() {
+  view_type view() { return view_of(p); }
+  /// The same for a store of one's own (the skip engine's block of awake spheres).
+  static view_type view_of(particles_type& q) {
     view_type v;
-    v.x = p.position.data()->data();
-    v.v = p.velocity.data()->data();
-    v.f = p.force.data()->data();
-    v.m = p.mass.data();
-    v.inv_m = p.inv_mass.data();
-    v.r = p.radius.data();
+    v.x = q.position.data()->data();
+    v.v = q.velocity.data()->data();
+    v.f = q.force.data()->data();
+    v.m = q.mass.data();
+    v.inv_m = q.inv_mass.data();
+    v.r = q.radius.data();
     if constexpr (has_friction) {
-      v.w = p.rotation.omega.data()->data();
-      v.t = p.rotation.torque.data()->data();
-      v.inv_i = p.rotation.inv_inertia.data();
+      v.w = q.rotation.omega.data()->data();
+      v.t = q.rotation.torque.data()->data();
+      v.inv_i = q.rotation.inv_inertia.data();
     }
     return v;
   }

@@ -19,19 +19,23 @@
 // Valid only when a free sphere feels nothing but gravity and its flight is the exact parabola:
 // the scene must be a SkipEligibleScene (integrate/skip_eligibility.hpp). The engine owns the
 // schedule, the rows with the pair contacts, and its scratch; it changes places with the step
-// engine at a checkpoint by one conversion each way (begin, hand_over).
+// engine at a checkpoint by one conversion each way (begin, hand_over). While it runs, the awake
+// spheres' fields live in a compact block (integrate/awake_block.hpp), read from the particle
+// store at the start of run() and written back when a sphere falls asleep and at its end.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <limits>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <granular/contact/interaction.hpp>
 #include <granular/contact/pair_pass.hpp>
 #include <granular/core/work_sharing.hpp>
+#include <granular/integrate/awake_block.hpp>
 #include <granular/integrate/free_flight.hpp>
 #include <granular/integrate/free_flight_schedule.hpp>
 #include <granular/integrate/skip_eligibility.hpp>
@@ -66,25 +70,20 @@ public:
   /// Advance `steps` steps, on one thread, from the state begin() or load() gave it.
   void run(state_type& s, std::int64_t steps) {
     reserve_slot();
+    read_awake(s);
     for (std::int64_t k = 0; k < steps; ++k) {
       const bool close = k > 0;
       ff_.counters.events += ff_.fire_due(s.n + 1, [&](index_t i, wake_reason why) { due(s, i, why, close); });
       sphere_pass(s, close);
       if (!neighbor_phase(s)) break;
       pair_pass(s);
-      auto& slot = slots_[0];
-      if constexpr (wall_count > 0)
-        slot.walls = s.wall_contacts.run_listed(s.p, s.wall_params, s.wall_contacts.state(s.walls, s.time()), s.wall_s,
-                                             s.n, ff_.awake_list());
-      if constexpr (state_type::force_count > 0) { // contact-only forces: the awake spheres
-        const real t = s.time();
-        for (const index_t i : ff_.awake_list()) s.add_forces(i, t);
-      }
+      wall_phase(s);
       if (!s.verdict(team<false>{}, slots_)) break;
       sleep_phase(s);
       if (s.s.audit_free_flight) audit(s);
     }
     if (!s.fault) finish(s);
+    else write_awake(s); // the state at the fault
   }
 
   /// The change of engine from the step engine (set-up, or a state of the step engine): everyone
@@ -177,18 +176,39 @@ public:
   /// Whether sphere i is asleep on its flight (false before the first run).
   bool sleeping(std::size_t i) const { return ff_.size() > i && !ff_.awake(i); }
   std::size_t spheres() const { return ff_.size(); }
-  std::size_t memory_bytes() const { return rows_.memory_bytes(); }
+  std::size_t memory_bytes() const { return rows_.memory_bytes() + awake_.memory_bytes() + tag_.capacity() * sizeof(sphere_tag); }
 
 private:
+  using block_type = awake_block<typename state_type::particles_type>;
+
+  /// The awake spheres take the block's slots in the order of the awake list, with their counts
+  /// of awake partners (their fields are read at the start of each run()).
   void reset_scratch(std::size_t n) {
-    touched_at_.assign(n, -1);
-    turn_.assign(n, -1);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!ff_.awake(i)) turn_[i] = asleep_turn;
-    scratch_.assign(n, {});
-    for (std::size_t i = 0; i < n; ++i) scratch_[i].awake_partners = count_awake_partners(static_cast<index_t>(i));
+    awake_.assign(n);
+    tag_.assign(n, {});
+    const auto& awake = ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size(); ++a) {
+      tag_[awake[a]].slot = static_cast<index_t>(a);
+    }
+    awake_.hold(awake.size());
+    for (std::size_t a = 0; a < awake.size(); ++a) awake_.scratch[a].awake_partners = count_awake_partners(awake[a]);
   }
   void reserve_slot() { slots_.resize(1); }
+
+  /// Start of run(): the awake spheres' fields from the particle store (set-up, the end of the
+  /// last run(), or what was written there since), none of them had its turn.
+  [[gnu::noinline]] void read_awake(const state_type& s) {
+    const auto& awake = ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size(); ++a) {
+      awake_.read(s.p, awake[a], a, rows_.reference(awake[a]));
+      tag_[awake[a]].turn = not_had_turn(s.n);
+    }
+  }
+  /// The awake spheres' changing fields back to the particle store.
+  [[gnu::noinline]] void write_awake(state_type& s) const {
+    const auto& awake = ff_.awake_list();
+    for (std::size_t a = 0; a < awake.size(); ++a) awake_.write(s.p, awake[a], a);
+  }
 
   void due(state_type& s, index_t i, wake_reason why, bool close) {
     if (why == wake_reason::skin) refresh_sleeper(s, i, close);
@@ -196,25 +216,35 @@ private:
   }
 
   /// The sleeper's state at step m as the fused loop holds it after the force reset: x_m and
-  /// the velocity before the closing half kick (v_m - h g), or v_m where that kick is done.
-  void wake(state_type& s, index_t i, std::int64_t m, bool before_closing_kick) {
+  /// the velocity before the closing half kick (v_m - h g), or v_m where that kick is done. It
+  /// takes the block's next slot.
+  [[gnu::noinline]] void wake(state_type& s, index_t i, std::int64_t m, bool before_closing_kick) {
     const auto& f = ff_.flight(i);
     const real t = s.s.t0 + static_cast<real>(m) * s.s.dt;
-    s.p.position[i] = f.position(t, s.s.gravity);
-    s.p.velocity[i] = f.velocity(t, s.s.gravity) - (before_closing_kick ? 0.5 * s.s.dt : 0.0) * s.s.gravity;
-    s.p.rotation.omega[i] = f.w0;
-    s.p.force[i] = s.p.mass[i] * s.s.gravity;
-    s.p.rotation.torque[i].setZero();
+    const std::size_t a = awake_.push(s.p, i, rows_.reference(i));
+    auto& q = awake_.p;
+    q.position[a] = f.position(t, s.s.gravity);
+    q.velocity[a] = f.velocity(t, s.s.gravity) - (before_closing_kick ? 0.5 * s.s.dt : 0.0) * s.s.gravity;
+    q.rotation.omega[a] = f.w0;
+    q.force[a] = q.mass[a] * s.s.gravity;
+    q.rotation.torque[a].setZero();
     ff_.wake(i);
-    turn_[i] = -1;
-    for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners;
-    scratch_[i].awake_partners = count_awake_partners(i);
-    scratch_[i].clearance.valid = false;
+    tag_[i] = {not_had_turn(s.n), static_cast<index_t>(a)};
+    for (const auto& e : rows_.row(i))
+      if (awake_slot(e.partner) != asleep) ++awake_.scratch[awake_slot(e.partner)].awake_partners;
+    awake_.scratch[a].awake_partners = count_awake_partners(i);
+    awake_.scratch[a].clearance.valid = false;
+  }
+  /// The slot of sphere i in the block, or `asleep`.
+  index_t awake_slot(index_t i) const { return tag_[i].slot; }
+  /// Drops the clearance of sphere j if it is awake (a new sleeping partner near it).
+  void drop_clearance(index_t j) {
+    if (awake_slot(j) != asleep) awake_.scratch[awake_slot(j)].clearance.valid = false;
   }
 
   /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
   /// (wrapped, the flight moved with it), and its events are predicted from the new row.
-  void refresh_sleeper(state_type& s, index_t i, bool close) {
+  [[gnu::noinline]] void refresh_sleeper(state_type& s, index_t i, bool close) {
     const real t = s.time();
     const vec3 x = ff_.flight(i).position(t, s.s.gravity);
     if (!x.allFinite()) return wake(s, i, s.n, close); // the awake path names the fault
@@ -222,7 +252,7 @@ private:
     s.boundary.wrap(w);
     ff_.shift(i, w - x);
     const auto& f = ff_.flight(i);
-    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
+    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { drop_clearance(j); });
     ++ff_.counters.row_refreshes;
     if (!schedule_sleeper(s, i, f)) wake(s, i, s.n, close);
   }
@@ -254,19 +284,35 @@ private:
     return true;
   }
 
-  void sphere_pass(state_type& s, bool close) {
-    auto v = s.view();
+  /// The wall pass over the awake spheres' slots, then the scene's contact-only forces (the
+  /// block and a slot are what such a force sees on this engine).
+  [[gnu::noinline]] void wall_phase(state_type& s) {
+    if constexpr (wall_count > 0)
+      slots_[0].walls = s.wall_contacts.run_listed(awake_.p, s.wall_params, s.wall_contacts.state(s.walls, s.time()),
+                                                   s.wall_s, s.n, ff_.awake_list());
+    if constexpr (state_type::force_count > 0) {
+      const real t = s.time();
+      for (std::size_t a = 0; a < awake_.size(); ++a)
+        std::apply([&](const auto&... f) { (f.add(awake_.p, a, t), ...); }, s.forces);
+    }
+  }
+
+  /// The awake spheres' slots in order; a slot whose sphere moved skin/2 from its reference
+  /// (|x - r|^2 as local_verlet_rows::displacement2) is due for a refresh.
+  [[gnu::noinline]] void sphere_pass(state_type& s, bool close) {
+    auto v = state_type::view_of(awake_.p);
     const real h = 0.5 * s.s.dt, dt = s.s.dt;
     const real g[3] = {s.s.gravity[0], s.s.gravity[1], s.s.gravity[2]};
     const real half_skin = 0.5 * rows_.skin(), limit = half_skin * half_skin;
     refresh_due_.clear();
-    const auto& awake = ff_.awake_list();
-    for (const index_t i : awake) {
-      state_type::advance(v, i, h, dt, g, close);
-      if (!(rows_.displacement2(i, s.p.position[i]) <= limit)) [[unlikely]] refresh_due_.push_back(i); // NaN too
+    const std::size_t awake = awake_.size();
+    for (std::size_t a = 0; a < awake; ++a) {
+      state_type::advance(v, a, h, dt, g, close);
+      if (!((awake_.p.position[a] - awake_.reference[a]).squaredNorm() <= limit)) [[unlikely]]
+        refresh_due_.push_back(static_cast<index_t>(a)); // NaN too
     }
     ff_.counters.sphere_steps += s.p.size();
-    ff_.counters.awake_sphere_steps += awake.size();
+    ff_.counters.awake_sphere_steps += awake;
   }
 
   /// The clock advances; the awake spheres that reached skin/2 refresh their rows (position
@@ -274,21 +320,24 @@ private:
   bool neighbor_phase(state_type& s) {
     s.timer.lap(s.profile.integrate);
     ++s.n;
-    for (const index_t i : refresh_due_) {
-      vec3& x = s.p.position[i];
-      if (!x.allFinite() || !s.p.velocity[i].allFinite()) {
+    for (const index_t a : refresh_due_) {
+      const index_t i = ff_.awake_list()[a];
+      vec3& x = awake_.p.position[a];
+      if (!x.allFinite() || !awake_.p.velocity[a].allFinite()) {
         s.fault = numeric_fault::not_finite(s.n, i, x);
         return false;
       }
       s.boundary.wrap(x);
-      scratch_[i].clearance.valid = false;
-      for (const auto& e : rows_.row(i)) --scratch_[e.partner].awake_partners; // i leaves its old partners' counts
-      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { scratch_[j].clearance.valid = false; });
-      for (const auto& e : rows_.row(i)) ++scratch_[e.partner].awake_partners; // and joins its new ones'
-      scratch_[i].awake_partners = count_awake_partners(i);
+      awake_.scratch[a].clearance.valid = false;
+      add_to_partners(i, -1); // i leaves its old partners' counts
+      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { drop_clearance(j); });
+      awake_.reference[a] = x;
+      add_to_partners(i, +1); // and joins its new ones'
+      awake_.scratch[a].awake_partners = count_awake_partners(i);
       ++ff_.counters.row_refreshes;
     }
     if (s.n % s.s.check_interval == 0) {
+      write_awake(s); // the check reads the store
       s.fault = s.finite_check();
       if (s.fault) return false;
     }
@@ -320,7 +369,12 @@ private:
 
   /// Position of sphere i at the current step: its own, or its flight's.
   vec3 where(const state_type& s, std::size_t i) const {
-    return ff_.awake(i) ? s.p.position[i] : ff_.flight(i).position(s.time(), s.s.gravity);
+    return ff_.awake(i) ? awake_.p.position[awake_slot(static_cast<index_t>(i))] : ff_.flight(i).position(s.time(), s.s.gravity);
+  }
+  /// Adds `by` to the count of awake partners of each awake partner of sphere i.
+  void add_to_partners(index_t i, std::int32_t by) {
+    for (const auto& e : rows_.row(i))
+      if (awake_slot(e.partner) != asleep) awake_.scratch[awake_slot(e.partner)].awake_partners += by;
   }
 
   /// Every pair with an awake sphere, once: at the turn of whichever of its awake spheres
@@ -333,23 +387,23 @@ private:
   /// flight is a parabola), so while |x_i - x_c| + V tau + |g| tau^2 / 2 < c none can touch.
   /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
   /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
-  void pair_pass(state_type& s) {
+  [[gnu::noinline]] void pair_pass(state_type& s) {
     const std::int64_t n = s.n;
     const real G = s.s.gravity.norm();
     pair_tally tally;
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
-      turn_[i] = n;
-      auto& cl = scratch_[i].clearance;
+      tag_[i].turn = turn_of(n);
+      auto& cl = awake_.scratch[a].clearance;
       if (cl.valid && s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
-        if ((s.p.position[i] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
-          check_awake_partners(s, i, tally);
+        if ((awake_.p.position[a] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
+          check_awake_partners(s, a, i, tally);
           continue;
         }
       }
-      check_all_partners(s, i, tally);
+      check_all_partners(s, a, i, tally);
     }
     slots_[0].pairs = tally;
     s.timer.lap(s.profile.pairs);
@@ -357,24 +411,25 @@ private:
 
   /// Awake sphere i's turn while its clearance holds: its awake partners whose turn is still to
   /// come. The walk ends at the last of its awake partners (it knows how many it has).
-  void check_awake_partners(state_type& s, index_t i, pair_tally& tally) {
-    const std::int64_t n = s.n;
-    std::int32_t left = scratch_[i].awake_partners;
+  void check_awake_partners(state_type& s, std::size_t a, index_t i, pair_tally& tally) {
+    const std::uint32_t n = turn_of(s.n);
+    std::int32_t left = awake_.scratch[a].awake_partners;
     if (left == 0) return;
-    const vec3 xi = s.p.position[i];
-    const real ri = s.p.radius[i];
+    const auto& q = awake_.p;
+    const vec3 xi = q.position[a];
+    const real ri = q.radius[a];
     for (const auto& [k, j] : rows_.row(i)) {
-      const std::int64_t turn = turn_[j];
-      if (turn == asleep_turn) continue;
-      if (turn == n) { // checked at j's turn
+      const sphere_tag tj = tag_[j];
+      if (tj.slot == asleep) continue;
+      if (tj.turn == n) { // checked at j's turn
         if (--left == 0) return;
         continue;
       }
       --left;
-      vec3 d = xi - s.p.position[j];
+      vec3 d = xi - q.position[tj.slot];
       s.boundary.minimum_image(d);
-      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
-      if (r2 < rs * rs) [[unlikely]] touch(s, i, j, k, d, r2, tally);
+      const real r2 = d.squaredNorm(), rs = ri + q.radius[tj.slot];
+      if (r2 < rs * rs) [[unlikely]] touch(s, {i, a}, {j, tj.slot}, k, d, r2, tally);
       else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
       if (left == 0) return;
     }
@@ -389,26 +444,26 @@ private:
 
   /// Awake sphere i's turn without a clearance: every partner whose turn is still to come, a
   /// sleeper at its flight's position (woken when it touches); the clearance is taken anew.
-  void check_all_partners(state_type& s, index_t i, pair_tally& tally) {
+  void check_all_partners(state_type& s, std::size_t a, index_t i, pair_tally& tally) {
     const std::int64_t n = s.n;
     const real t = s.time();
     const vec3& g = s.s.gravity;
-    const vec3 xi = s.p.position[i];
-    const real ri = s.p.radius[i];
+    const vec3 xi = awake_.p.position[a];
+    const real ri = awake_.p.radius[a];
     real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
     for (const auto& [k, j] : rows_.row(i)) {
-      const std::int64_t turn = turn_[j];
-      if (turn == n) continue; // checked at j's turn
-      const bool sleeper = turn == asleep_turn;
-      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : s.p.position[j]);
+      const sphere_tag tj = tag_[j];
+      const bool sleeper = tj.slot == asleep;
+      if (!sleeper && tj.turn == turn_of(n)) continue; // checked at j's turn
+      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : awake_.p.position[tj.slot]);
       s.boundary.minimum_image(d);
-      const real r2 = d.squaredNorm(), rs = ri + s.p.radius[j];
+      const real r2 = d.squaredNorm(), rs = ri + (sleeper ? s.p.radius[j] : awake_.p.radius[tj.slot]);
       if (r2 < rs * rs) [[unlikely]] {
         if (sleeper) {
           wake(s, j, n, true);
           ++ff_.counters.wakes_by_contact;
         }
-        touch(s, i, j, k, d, r2, tally);
+        touch(s, {i, a}, {j, awake_slot(j)}, k, d, r2, tally);
       } else {
         if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
         if (sleeper) {
@@ -418,39 +473,51 @@ private:
       }
     }
     // margin: 1e-9 of the contact distance against rounding
-    scratch_[i].clearance = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+    awake_.scratch[a].clearance = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
   }
 
+  /// An awake sphere and its slot in the block.
+  struct awake_sphere {
+    index_t sphere;
+    std::size_t slot;
+  };
   /// The contact of awake spheres i and j (d = x_i - x_j, r2 = |d|^2), evaluated in the pair's
-  /// own order and added to both.
-  void touch(state_type& s, index_t i, index_t j, index_t k, vec3 d, real r2, pair_tally& tally) {
+  /// own order (lower sphere first) on their slots and added to both.
+  void touch(state_type& s, awake_sphere i, awake_sphere j, index_t k, vec3 d, real r2, pair_tally& tally) {
     using pass = granular::pair_pass<typename Scene::law>;
-    if (j < i) d = -d; // the pair's own order: lower index first, d = x_lo - x_hi
-    const index_t lo = std::min(i, j), hi = std::max(i, j);
-    const auto c = pass::evaluate(s.p, s.pair_params, rows_, lo, hi, k, d, r2, s.s.dt);
-    pass::apply(s.p, c);
-    touched_at_[lo] = touched_at_[hi] = s.n;
+    if (j.sphere < i.sphere) { // the pair's own order: lower index first, d = x_lo - x_hi
+      d = -d;
+      std::swap(i, j);
+    }
+    auto& q = awake_.p;
+    const auto c = pass::evaluate(q, s.pair_params, rows_, static_cast<index_t>(i.slot), static_cast<index_t>(j.slot), k, d,
+                                  r2, s.s.dt);
+    pass::apply(q, c);
+    awake_.touched_at[i.slot] = awake_.touched_at[j.slot] = s.n;
     ++tally.contacts;
-    tally.worst.add(c.i, c.j, c.c.delta, std::min(s.p.radius[i], s.p.radius[j]));
+    tally.worst.add(i.sphere, j.sphere, c.c.delta, std::min(q.radius[i.slot], q.radius[j.slot]));
   }
 
   /// Walks the awake list; a sphere that falls asleep leaves its place to the last one, which
   /// is visited next.
-  void sleep_phase(state_type& s) {
+  [[gnu::noinline]] void sleep_phase(state_type& s) {
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size();) {
       const index_t i = awake[a];
-      const bool contact = touched_at_[i] == s.n || (wall_count > 0 && s.wall_contacts.touching(i));
-      if (ff_.quiet_steps(i, contact) >= 2 && ff_.may_try(i, s.n) && try_sleep(s, i)) continue;
+      const bool contact = awake_.touched_at[a] == s.n || (wall_count > 0 && s.wall_contacts.touching(i));
+      if (ff_.quiet_steps(i, contact) >= 2 && ff_.may_try(i, s.n) && try_sleep(s, {i, a})) continue;
       ++a;
     }
   }
 
   /// Predicts sphere i's contacts and skin exit from its flight; it sleeps unless one is within
   /// a step (then it tries again at that step). Returns whether it fell asleep.
-  bool try_sleep(state_type& s, index_t i) {
+  bool try_sleep(state_type& s, awake_sphere sphere) {
+    const index_t i = sphere.sphere;
     const vec3& g = s.s.gravity;
-    const free_flight f{s.p.position[i], s.p.velocity[i] + (0.5 * s.s.dt) * g, s.p.rotation.omega[i], s.time()};
+    const auto& q = awake_.p;
+    const std::size_t a = sphere.slot;
+    const free_flight f{q.position[a], q.velocity[a] + (0.5 * s.s.dt) * g, q.rotation.omega[a], s.time()};
     const std::int64_t n = s.n, last = n + horizon;
     const std::int64_t wall = wall_contact(s, i, f, last), skin = skin_exit(s, i, f);
     std::int64_t first = std::min(wall, skin);
@@ -467,8 +534,8 @@ private:
       ff_.retry_at(i, first);
       return false;
     }
+    leave_block(s, sphere);
     ff_.sleep(i, f, wall < last ? wall : no_contact_step);
-    turn_[i] = asleep_turn;
     if (wall < last) ff_.schedule(wall, wake_reason::wall, i);
     ff_.schedule(skin, wake_reason::skin, i);
     for (const auto& [k, e] : pending) {
@@ -477,11 +544,22 @@ private:
       ff_.schedule(e, wake_reason::pair, rows_.other(k, i));
       ff_.schedule(e, wake_reason::pair, i);
     }
-    for (const auto& [k, j] : rows_.row(i)) {
-      scratch_[j].clearance.valid = false; // a new flight near them
-      --scratch_[j].awake_partners;
-    }
+    for (const auto& e : rows_.row(i))
+      if (const index_t b = awake_slot(e.partner); b != asleep) {
+        awake_.scratch[b].clearance.valid = false; // a new flight near it
+        --awake_.scratch[b].awake_partners;
+      }
     return true;
+  }
+
+  /// Sphere i falls asleep: its fields go back to the store, the last slot moves into its own
+  /// (as the awake list's last sphere takes its place).
+  void leave_block(state_type& s, awake_sphere i) {
+    awake_.write(s.p, i.sphere, i.slot);
+    const index_t last = ff_.awake_list().back();
+    tag_[last].slot = static_cast<index_t>(i.slot);
+    tag_[i.sphere].slot = asleep;
+    awake_.remove(i.slot);
   }
 
   /// A sleeper may not touch anything (a missed contact) nor be beyond its skin (its refresh
@@ -490,7 +568,7 @@ private:
   /// up to audit_every_pair_max spheres, at every step, the number of touching pairs among all
   /// pairs must equal the number the pair pass evaluated: a touching pair of two awake spheres
   /// left out of the pass (or one evaluated twice) is a missed contact too.
-  void audit(state_type& s) {
+  [[gnu::noinline]] void audit(state_type& s) {
     auto& c = ff_.counters;
     ++c.audit_steps;
     const real half_skin = 0.5 * rows_.skin();
@@ -511,8 +589,10 @@ private:
       }
       c.audit_missed += touching;
     }
-    for (const index_t i : ff_.awake_list()) { // a wrong count of awake partners could skip a contact
-      c.audit_missed += scratch_[i].awake_partners != count_awake_partners(i);
+    const auto& awake = ff_.awake_list(); // a wrong count of awake partners could skip a contact
+    for (std::size_t a = 0; a < awake.size(); ++a) {
+      c.audit_missed += awake_.scratch[a].awake_partners != count_awake_partners(awake[a]);
+      c.audit_missed += awake_slot(awake[a]) != a;
     }
     if (n <= audit_every_pair_max) {
       auto& x = audit_positions_;
@@ -543,14 +623,15 @@ private:
     }
   }
 
-  /// End of run(): the closing half kick of the awake spheres, every sleeper's state written out.
-  void finish(state_type& s) {
-    auto v = s.view();
+  /// End of run(): the closing half kick of the awake spheres, their state written back, every
+  /// sleeper's state written out.
+  [[gnu::noinline]] void finish(state_type& s) {
+    auto v = state_type::view_of(awake_.p);
     const real h = 0.5 * s.s.dt;
+    for (std::size_t a = 0; a < awake_.size(); ++a) state_type::integrator::end_step(v, a, h);
+    write_awake(s);
     for (std::size_t i = 0; i < s.p.size(); ++i) {
-      if (ff_.awake(i)) {
-        state_type::integrator::end_step(v, i, h);
-      } else {
+      if (!ff_.awake(i)) {
         const auto& f = ff_.flight(i);
         s.p.position[i] = f.position(s.time(), s.s.gravity);
         s.p.velocity[i] = f.velocity(s.time(), s.s.gravity);
@@ -561,22 +642,20 @@ private:
 
   free_flight_schedule ff_; ///< sleep states and events
   rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
-  /// turn_[i]: the step of awake sphere i's last turn in the pair pass, or asleep_turn while it
-  /// sleeps, so that one load tells the pair pass both whether a partner had its turn and
-  /// whether it sleeps.
-  static constexpr std::int64_t asleep_turn = std::numeric_limits<std::int64_t>::max();
-  // The step of each sphere's last contact and pair-pass turn, scratch.
-  std::vector<std::int64_t> touched_at_, turn_;
-  /// What the pair pass reads of an awake sphere, in one cache line: its clearance and the
-  /// count of its awake partners (kept for the awake spheres; a sleeper's is taken afresh when
-  /// it wakes).
-  struct alignas(64) pair_scratch {
-    free_flight_clearance clearance;
-    std::int32_t awake_partners = 0;
+  block_type awake_; ///< the awake spheres' fields, clearances and counts, by slot
+  /// What one load tells the pair pass of a partner: its slot in the block (`asleep` while it
+  /// sleeps) and the step of its last turn, by its low 32 bits (an awake sphere's last turn is
+  /// this step, the last one, or not_had_turn, so the bits tell them apart).
+  struct sphere_tag {
+    std::uint32_t turn = 0;
+    index_t slot = asleep;
   };
-  static_assert(sizeof(pair_scratch) == 64);
-  std::vector<pair_scratch> scratch_;
-  std::vector<index_t> refresh_due_;
+  static constexpr index_t asleep = std::numeric_limits<index_t>::max();
+  static std::uint32_t turn_of(std::int64_t n) { return static_cast<std::uint32_t>(n); }
+  /// A turn that is neither step n's nor step n + 1's: a sphere woken at step n has its turn to come.
+  static std::uint32_t not_had_turn(std::int64_t n) { return turn_of(n - 1); }
+  std::vector<sphere_tag> tag_;
+  std::vector<index_t> refresh_due_; ///< slots
   std::vector<std::pair<index_t, std::int64_t>> pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
   thread_slots<step_slot> slots_;

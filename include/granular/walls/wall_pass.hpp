@@ -72,17 +72,19 @@ public:
     wall_tally t;
     const real* __restrict x = p.position.data()->data();
     const real* __restrict r = p.radius.data();
-    tm.for_owned_nowait(p.size(), [&](std::size_t i) { visit(t, p, i, x[3 * i + 2], r[i], prm, ws, s, step, call); });
+    tm.for_owned_nowait(p.size(), [&](std::size_t i) { visit(t, p, i, i, x[3 * i + 2], r[i], prm, ws, s, step, call); });
     return t;
   }
 
-  /// The same for the listed spheres only, on one thread (free-flight skipping: the others
-  /// are asleep and their positions in `p` are stale).
+  /// The same for the listed spheres only, on one thread, whose fields `p` holds in list
+  /// order: slot a of `p` is sphere spheres[a] (free-flight skipping: the block of the awake
+  /// spheres, integrate/awake_block.hpp; the histories stay the sphere's).
   template <class Particles>
   wall_tally run_listed(Particles& p, const std::vector<params_type>& prm, const std::array<wall_now, count>& ws,
                         const wall_settings& s, std::int64_t step, const std::vector<index_t>& spheres) {
     wall_tally t;
-    for (const index_t i : spheres) visit(t, p, i, p.position[i][2], p.radius[i], prm, ws, s, step);
+    for (std::size_t a = 0; a < spheres.size(); ++a)
+      visit(t, p, a, static_cast<std::size_t>(spheres[a]), p.position[a][2], p.radius[a], prm, ws, s, step);
     return t;
   }
 
@@ -116,9 +118,9 @@ public:
   }
 
 private:
-  /// Sphere i's height against every wall inline; evaluated out of line when it touches one.
+  /// Sphere i (slot a of p) against every wall inline; evaluated out of line when it touches one.
   template <class Particles>
-  void visit(wall_tally& t, Particles& p, std::size_t i, real zi, real ri, const std::vector<params_type>& prm,
+  void visit(wall_tally& t, Particles& p, std::size_t a, std::size_t i, real zi, real ri, const std::vector<params_type>& prm,
              const std::array<wall_now, count>& ws, const wall_settings& s, std::int64_t step,
              force_call call = force_call::step) {
     bool touching = false;
@@ -129,7 +131,7 @@ private:
       if (f) {
         if (!t.fault) t.fault = f;
       } else {
-        t.contacts += evaluate(p, i, prm, ws, s, call);
+        t.contacts += evaluate(p, a, i, prm, ws, s, call);
       }
     }
   }
@@ -150,13 +152,13 @@ private:
     return {};
   }
 
-  /// Forces of every wall on sphere i (known not to fault); returns its wall contacts.
+  /// Forces of every wall on sphere i, slot a of p (known not to fault); returns its wall contacts.
   template <class Particles>
-  [[gnu::noinline]] std::size_t evaluate(Particles& p, std::size_t i, const std::vector<params_type>& prm,
+  [[gnu::noinline]] std::size_t evaluate(Particles& p, std::size_t a, std::size_t i, const std::vector<params_type>& prm,
                                          const std::array<wall_now, count>& ws, const wall_settings& s, force_call call) {
     std::size_t contacts = 0;
     [[maybe_unused]] history_type none{};
-    const real zi = p.position[i].z(), ri = p.radius[i];
+    const real zi = p.position[a].z(), ri = p.radius[a];
     for (std::size_t w = 0; w < count; ++w) {
       const real delta = ri - ws[w].side * (zi - ws[w].z);
       history_type& h = [&]() -> history_type& {
@@ -172,11 +174,11 @@ private:
       }
       if constexpr (Law::has_friction) touch_[i] |= static_cast<std::uint8_t>(1u << w);
       const contact_result c = with_history(call, h, s.dt, [&](history_type& hh, real tau) {
-        return wall_contact<Law>(p, static_cast<index_t>(i), delta, ws[w].side, ws[w].v, prm[p.species[i]], hh, tau, s.full_radius_lever);
+        return wall_contact<Law>(p, static_cast<index_t>(a), delta, ws[w].side, ws[w].v, prm[p.species[a]], hh, tau, s.full_radius_lever);
       });
       ++contacts;
-      p.force[i] += c.force_i;
-      if constexpr (Law::has_friction) p.rotation.torque[i] += c.torque_i;
+      p.force[a] += c.force_i;
+      if constexpr (Law::has_friction) p.rotation.torque[a] += c.torque_i;
     }
     return contacts;
   }
