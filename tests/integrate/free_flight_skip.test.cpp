@@ -76,6 +76,27 @@ TEST_CASE("a checkpoint of the skip path resumes bit-identically", "[free_flight
   CHECK(a.free_flight().events > 0);
 }
 
+TEST_CASE("a change written to particles() between run() calls reaches an awake sphere", "[free_flight][skip]") {
+  // While it runs, the skip engine keeps the awake spheres' fields in a block of its own
+  // (integrate/awake_block.hpp): it must read them afresh from particles() at each run().
+  auto a = make(mixture(), true), b = make(mixture(), true);
+  a.run(5000);
+  b.run(5000);
+  std::size_t i = 0;
+  while (i < a.particles().size() && a.sleeping(i)) ++i;
+  REQUIRE(i < a.particles().size());
+  REQUIRE(!b.sleeping(i));
+  const vec3 dv(1e-3, 0, 0); // [m/s]
+  b.particles().velocity[i] += dv;
+  a.run(1);
+  b.run(1);
+  // one step of velocity Verlet from the same x, F: x + dt (v + h F/m), so the change moves it by dt dv
+  const vec3 moved = b.particles().position[i] - a.particles().position[i];
+  CHECK(moved.x() == Approx(a.dt() * dv.x()).epsilon(1e-6));
+  CHECK(moved.y() == 0);
+  CHECK(moved.z() == 0);
+}
+
 namespace {
 /// Hertz-Mindlin that says it also acts at a distance (as a cohesive law would).
 struct reaching_law : hertz_mindlin {

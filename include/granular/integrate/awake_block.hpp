@@ -35,6 +35,7 @@ public:
   std::vector<vec3> reference;         ///< slot a: its row's reference position
   std::vector<pair_scratch> scratch;   ///< slot a: its clearance and count of awake partners
   std::vector<std::int64_t> touched_at; ///< slot a: the step of its last pair contact
+  std::vector<std::uint32_t> turn;      ///< slot a: its last turn in the pair pass (skip_engine::turn_of)
 
   /// Room for n spheres, none held: the fields never move while the engine runs (a slot's
   /// address stays valid when a pass wakes a sleeper).
@@ -47,6 +48,7 @@ public:
     reference.assign(n, vec3::Zero());
     scratch.assign(n, {});
     touched_at.assign(n, -1);
+    turn.assign(n, 0);
     size_ = 0;
   }
   std::size_t size() const { return size_; }
@@ -81,11 +83,12 @@ public:
     reference[a] = reference[last];
     scratch[a] = scratch[last];
     touched_at[a] = touched_at[last];
+    turn[a] = turn[last];
   }
 
   std::size_t memory_bytes() const {
     return p.memory_bytes() + reference.capacity() * sizeof(vec3) + scratch.capacity() * sizeof(pair_scratch) +
-           touched_at.capacity() * sizeof(std::int64_t);
+           touched_at.capacity() * sizeof(std::int64_t) + turn.capacity() * sizeof(std::uint32_t);
   }
 
 private:

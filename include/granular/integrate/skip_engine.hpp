@@ -176,7 +176,7 @@ public:
   /// Whether sphere i is asleep on its flight (false before the first run).
   bool sleeping(std::size_t i) const { return ff_.size() > i && !ff_.awake(i); }
   std::size_t spheres() const { return ff_.size(); }
-  std::size_t memory_bytes() const { return rows_.memory_bytes() + awake_.memory_bytes() + tag_.capacity() * sizeof(sphere_tag); }
+  std::size_t memory_bytes() const { return rows_.memory_bytes() + awake_.memory_bytes() + slot_.capacity() * sizeof(index_t); }
 
 private:
   using block_type = awake_block<typename state_type::particles_type>;
@@ -185,11 +185,9 @@ private:
   /// of awake partners (their fields are read at the start of each run()).
   void reset_scratch(std::size_t n) {
     awake_.assign(n);
-    tag_.assign(n, {});
+    slot_.assign(n, asleep);
     const auto& awake = ff_.awake_list();
-    for (std::size_t a = 0; a < awake.size(); ++a) {
-      tag_[awake[a]].slot = static_cast<index_t>(a);
-    }
+    for (std::size_t a = 0; a < awake.size(); ++a) slot_[awake[a]] = static_cast<index_t>(a);
     awake_.hold(awake.size());
     for (std::size_t a = 0; a < awake.size(); ++a) awake_.scratch[a].awake_partners = count_awake_partners(awake[a]);
   }
@@ -201,7 +199,7 @@ private:
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       awake_.read(s.p, awake[a], a, rows_.reference(awake[a]));
-      tag_[awake[a]].turn = not_had_turn(s.n);
+      awake_.turn[a] = not_had_turn(s.n);
     }
   }
   /// The awake spheres' changing fields back to the particle store.
@@ -229,14 +227,15 @@ private:
     q.force[a] = q.mass[a] * s.s.gravity;
     q.rotation.torque[a].setZero();
     ff_.wake(i);
-    tag_[i] = {not_had_turn(s.n), static_cast<index_t>(a)};
+    slot_[i] = static_cast<index_t>(a);
+    awake_.turn[a] = not_had_turn(s.n);
     for (const auto& e : rows_.row(i))
       if (awake_slot(e.partner) != asleep) ++awake_.scratch[awake_slot(e.partner)].awake_partners;
     awake_.scratch[a].awake_partners = count_awake_partners(i);
     awake_.scratch[a].clearance.valid = false;
   }
   /// The slot of sphere i in the block, or `asleep`.
-  index_t awake_slot(index_t i) const { return tag_[i].slot; }
+  index_t awake_slot(index_t i) const { return slot_[i]; }
   /// Drops the clearance of sphere j if it is awake (a new sleeping partner near it).
   void drop_clearance(index_t j) {
     if (awake_slot(j) != asleep) awake_.scratch[awake_slot(j)].clearance.valid = false;
@@ -394,7 +393,7 @@ private:
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
-      tag_[i].turn = turn_of(n);
+      awake_.turn[a] = turn_of(n);
       auto& cl = awake_.scratch[a].clearance;
       if (cl.valid && s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
@@ -419,17 +418,17 @@ private:
     const vec3 xi = q.position[a];
     const real ri = q.radius[a];
     for (const auto& [k, j] : rows_.row(i)) {
-      const sphere_tag tj = tag_[j];
-      if (tj.slot == asleep) continue;
-      if (tj.turn == n) { // checked at j's turn
+      const index_t b = slot_[j];
+      if (b == asleep) continue;
+      if (awake_.turn[b] == n) { // checked at j's turn
         if (--left == 0) return;
         continue;
       }
       --left;
-      vec3 d = xi - q.position[tj.slot];
+      vec3 d = xi - q.position[b];
       s.boundary.minimum_image(d);
-      const real r2 = d.squaredNorm(), rs = ri + q.radius[tj.slot];
-      if (r2 < rs * rs) [[unlikely]] touch(s, {i, a}, {j, tj.slot}, k, d, r2, tally);
+      const real r2 = d.squaredNorm(), rs = ri + q.radius[b];
+      if (r2 < rs * rs) [[unlikely]] touch(s, {i, a}, {j, b}, k, d, r2, tally);
       else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
       if (left == 0) return;
     }
@@ -452,12 +451,12 @@ private:
     const real ri = awake_.p.radius[a];
     real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
     for (const auto& [k, j] : rows_.row(i)) {
-      const sphere_tag tj = tag_[j];
-      const bool sleeper = tj.slot == asleep;
-      if (!sleeper && tj.turn == turn_of(n)) continue; // checked at j's turn
-      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : awake_.p.position[tj.slot]);
+      const index_t b = slot_[j];
+      const bool sleeper = b == asleep;
+      if (!sleeper && awake_.turn[b] == turn_of(n)) continue; // checked at j's turn
+      vec3 d = xi - (sleeper ? ff_.flight(j).position(t, g) : awake_.p.position[b]);
       s.boundary.minimum_image(d);
-      const real r2 = d.squaredNorm(), rs = ri + (sleeper ? s.p.radius[j] : awake_.p.radius[tj.slot]);
+      const real r2 = d.squaredNorm(), rs = ri + (sleeper ? s.p.radius[j] : awake_.p.radius[b]);
       if (r2 < rs * rs) [[unlikely]] {
         if (sleeper) {
           wake(s, j, n, true);
@@ -557,8 +556,8 @@ private:
   void leave_block(state_type& s, awake_sphere i) {
     awake_.write(s.p, i.sphere, i.slot);
     const index_t last = ff_.awake_list().back();
-    tag_[last].slot = static_cast<index_t>(i.slot);
-    tag_[i.sphere].slot = asleep;
+    slot_[last] = static_cast<index_t>(i.slot);
+    slot_[i.sphere] = asleep;
     awake_.remove(i.slot);
   }
 
@@ -643,18 +642,16 @@ private:
   free_flight_schedule ff_; ///< sleep states and events
   rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
   block_type awake_; ///< the awake spheres' fields, clearances and counts, by slot
-  /// What one load tells the pair pass of a partner: its slot in the block (`asleep` while it
-  /// sleeps) and the step of its last turn, by its low 32 bits (an awake sphere's last turn is
-  /// this step, the last one, or not_had_turn, so the bits tell them apart).
-  struct sphere_tag {
-    std::uint32_t turn = 0;
-    index_t slot = asleep;
-  };
+  /// slot_[i]: sphere i's slot in the block, or `asleep`: the one load per row entry that tells
+  /// the pair pass whether a partner sleeps (4 bytes a sphere, so that more of them stay in
+  /// cache). An awake partner's turn is then read in the block.
   static constexpr index_t asleep = std::numeric_limits<index_t>::max();
+  std::vector<index_t> slot_;
+  /// A turn is a step's low 32 bits (an awake sphere's last turn is this step, the last one,
+  /// or not_had_turn, so the bits tell them apart).
   static std::uint32_t turn_of(std::int64_t n) { return static_cast<std::uint32_t>(n); }
   /// A turn that is neither step n's nor step n + 1's: a sphere woken at step n has its turn to come.
   static std::uint32_t not_had_turn(std::int64_t n) { return turn_of(n - 1); }
-  std::vector<sphere_tag> tag_;
   std::vector<index_t> refresh_due_; ///< slots
   std::vector<std::pair<index_t, std::int64_t>> pending_;
   std::vector<vec3> audit_positions_; ///< the audit's every-pair check (small scenes)
