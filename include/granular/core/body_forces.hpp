@@ -3,6 +3,9 @@
 // force adds to one sphere at a time, after the contacts of the step (with the half-step
 // velocities, as damping), in the listed order, on the thread that owns the sphere:
 //   void add(Particles& p, std::size_t i, real t) const   // adds to p.force[i] (p.rotation.torque[i])
+// where i is a slot of the store p it is given, not an id: on the skip engine p is the engine's
+// compact store of the awake spheres (integrate/awake_block.hpp), so a force reads whatever it
+// needs of the sphere through p, never from arrays of its own indexed by i;
 // and declares what it does beyond contact (DeclaresReach, core/concepts.hpp): a force on a
 // sphere that touches nothing (drag, a field) declares `changes_free_motion = true`, and the
 // scene then runs on the step engine only (integrate/skip_eligibility.hpp). Its parameters are
