@@ -164,6 +164,14 @@ concept ParallelNeighborSearch =
       cs.search_row(p, b, i, row);
     };
 
+/// A search with a skin whose spheres' displacements the loop tracks: the step engine rebuilds when
+/// a sphere has moved half the skin (less a pair force's reach), the skip engine refreshes that
+/// sphere's row.
+template <class S>
+concept SkinSearch = bool(S::tracks_displacement) && requires(const S& s) {
+  { s.skin } -> std::convertible_to<real>;
+};
+
 /// A stepper's declaration of exact free flight (below), when it makes one, is a constant bool.
 template <class I>
 concept DeclaresFreeFlight =

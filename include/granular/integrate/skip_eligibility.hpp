@@ -8,7 +8,8 @@
 //   - its law and its extra forces act only in contact (ContactOnlyForce; a scene with pair
 //     forces, which reach beyond contact, fails PairForcesOnlyInContact), and the law keeps
 //     touch flags, which say when a contact ended (ContactEndsTracked: a law with friction),
-//   - its search has a skin and tracks the displacements (SkinSearch: verlet_list).
+//   - its search has a skin and tracks the displacements (SkinSearch, core/concepts.hpp:
+//     verlet_list).
 // A scene that fails any of them runs on the step engine; asking it to skip is refused with a
 // message that names the policy (skip_refusal).
 #include <concepts>
@@ -28,13 +29,6 @@ namespace granular {
 /// when a sphere's last contact ended.
 template <class L>
 concept ContactEndsTracked = bool(L::has_friction);
-
-/// A search with a skin whose spheres' displacements the loop tracks: the skip engine refreshes
-/// each sphere's row when it has moved half the skin.
-template <class S>
-concept SkinSearch = bool(S::tracks_displacement) && requires(const S& s) {
-  { s.skin } -> std::convertible_to<real>;
-};
 
 /// A scene whose free flights may be skipped (see the top of this file).
 template <class Scene>

@@ -19,9 +19,9 @@
 #include <vector>
 
 #include <granular/contact/pair_pass.hpp>
+#include <granular/core/concepts.hpp>
 #include <granular/core/pair_forces.hpp>
 #include <granular/core/work_sharing.hpp>
-#include <granular/integrate/skip_eligibility.hpp>
 #include <granular/neighbor/neighbor_list.hpp>
 #include <granular/neighbor/spatial_order.hpp>
 #include <granular/simulation_state.hpp>
