@@ -18,11 +18,12 @@
 // list of the sphere's pair ids, in the order they were added: the order of the pair pass,
 // hence deterministic. The references are binned in one grid per size class (up to four
 // distinct radii; more share one grid), each with cells at least 2 R_class + skin wide,
-// wrapped on the periodic axes and clamped on the open ones: a small sphere among large ones
-// scans few candidates (at the paper's (0.2, 1.0), about 20 instead of 120). The cells of a
-// grid lie in one block with the same room each, so a query reads neighbouring cells from one
-// array (a cell of its own heap block cost a cache miss per cell visited), and skips a cell
-// whose nearest point is out of range.
+// wrapped on the periodic axes and clamped on the open ones (neighbor/cell_grid.hpp, the grid
+// of the step engine's verlet_list too): a small sphere among large ones scans few candidates
+// (at the paper's (0.2, 1.0), about 20 instead of 120). The cells of a grid lie in one block,
+// each with its own room, so a query reads neighbouring cells from one array (a cell of its
+// own heap block cost a cache miss per cell visited), and skips a cell whose nearest point is
+// out of range.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,6 +34,7 @@
 
 #include <granular/contact/history.hpp>
 #include <granular/core/types.hpp>
+#include <granular/neighbor/cell_grid.hpp>
 
 namespace granular {
 
@@ -178,100 +180,16 @@ public:
   }
 
 private:
-  /// One axis of a grid: periodic (cells wrap) or open (clamped to the first and last).
-  struct grid_axis {
-    real origin = 0, width = 1;
-    std::int32_t count = 1, periodic = 0;
-    std::int32_t cell(real x) const {
-      const auto c = static_cast<std::int64_t>(std::floor((x - origin) / width));
-      if (periodic) return static_cast<std::int32_t>(((c % count) + count) % count);
-      return static_cast<std::int32_t>(std::clamp<std::int64_t>(c, 0, count - 1));
-    }
-    /// A lower bound of |x - y| for every y binned in cell e (the nearest image on a periodic
-    /// axis, whose cells and x lie within [origin, origin + L]; an end cell of an open axis
-    /// reaches to infinity), less 1e-7 of a width against the rounding of the binning and of
-    /// the box length (~1e-16 of it). Zero for a NaN x.
-    real gap(real x, std::int32_t e) const {
-      real g;
-      if (periodic) {
-        const real L = width * count;
-        real dc = std::abs(x - (origin + (static_cast<real>(e) + 0.5) * width));
-        if (dc > 0.5 * L) dc = L - dc;
-        g = dc - 0.5 * width;
-      } else {
-        const real lo = origin + static_cast<real>(e) * width, hi = lo + width;
-        g = std::max(e > 0 ? lo - x : real(0), e < count - 1 ? x - hi : real(0));
-      }
-      return std::max<real>(0, g - 1e-7 * width);
-    }
-    /// The distinct cells within `reach` of c (wrapped or clamped), in increasing offset.
-    std::size_t around(std::int32_t c, std::int32_t reach, std::array<std::int32_t, 9>& out) const {
-      if (2 * reach + 1 >= count) { // the whole axis
-        for (std::int32_t e = 0; e < count && e < 9; ++e) out[static_cast<std::size_t>(e)] = e;
-        return static_cast<std::size_t>(std::min(count, 9));
-      }
-      std::size_t k = 0;
-      for (std::int32_t d = -reach; d <= reach; ++d) {
-        const std::int32_t e = periodic ? (c + d + count) % count : c + d;
-        if (e >= 0 && e < count) out[k++] = e;
-      }
-      return k;
-    }
-  };
   /// A sphere in a cell, with a copy of its reference: a query reads the cell in order
   /// instead of each candidate's reference elsewhere (a cache miss per candidate).
   struct cell_entry {
     vec3 reference;
     index_t sphere;
   };
-  /// The cells of a grid in one block, each with room for the same number of entries (doubled
-  /// for all when one overflows), so that a query reads neighbouring cells from one array
-  /// instead of one heap block each. A cell keeps the order of a vector: push appends, and
-  /// erase moves the last entry into the hole.
-  struct cell_block {
-    std::vector<cell_entry> entries; ///< cell c's entries at [c room, c room + size[c])
-    std::vector<index_t> size;
-    std::size_t room = 4;
-    void assign(std::size_t cells) {
-      size.assign(cells, 0);
-      entries.assign(cells * room, {});
-    }
-    std::size_t cells() const { return size.size(); }
-    std::span<const cell_entry> operator[](std::size_t c) const { return {entries.data() + c * room, size[c]}; }
-    cell_entry& at(std::size_t c, index_t m) { return entries[c * room + m]; }
-    /// Appends e to cell c; returns its slot.
-    index_t push(std::size_t c, const cell_entry& e) {
-      if (size[c] == room) widen();
-      entries[c * room + size[c]] = e;
-      return size[c]++;
-    }
-    /// Removes the entry of slot m from cell c (the last one takes its place); returns the
-    /// entry that moved.
-    cell_entry erase(std::size_t c, index_t m) {
-      const cell_entry last = entries[c * room + --size[c]];
-      entries[c * room + m] = last;
-      return last;
-    }
-    std::size_t memory_bytes() const { return entries.capacity() * sizeof(cell_entry) + size.capacity() * sizeof(index_t); }
-
-  private:
-    void widen() {
-      std::vector<cell_entry> wider(entries.size() * 2);
-      for (std::size_t c = 0; c < size.size(); ++c)
-        std::copy_n(entries.begin() + static_cast<std::ptrdiff_t>(c * room), size[c], wider.begin() + static_cast<std::ptrdiff_t>(2 * c * room));
-      entries.swap(wider);
-      room *= 2;
-    }
-  };
-  /// The references of one size class binned in cells at least 2 R + skin wide.
-  struct grid {
-    std::array<grid_axis, 3> axes{};
+  /// The references of one size class binned in cells at least 2 R + skin wide
+  /// (neighbor/cell_grid.hpp, the grid of the step engine's verlet_list too).
+  struct grid : cell_grid<cell_entry> {
     real radius = 0; ///< the class's largest radius
-    cell_block cells;
-    std::size_t flat(std::int32_t cx, std::int32_t cy, std::int32_t cz) const {
-      return (static_cast<std::size_t>(cz) * axes[1].count + cy) * axes[0].count + cx;
-    }
-    std::size_t cell_index(const vec3& x) const { return flat(axes[0].cell(x[0]), axes[1].cell(x[1]), axes[2].cell(x[2])); }
   };
 
   /// Size classes (distinct radii, at most four; more share one class) and their grids.
@@ -285,29 +203,13 @@ private:
     class_of_.assign(p.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i)
       class_of_[i] = static_cast<std::uint8_t>(std::lower_bound(radii.begin(), radii.end(), p.radius[i]) - radii.begin());
+    const auto [lo, hi] = grid_region(p.position, b);
     for (std::size_t c = 0; c < radii.size(); ++c) {
       grid& g = grids_[c];
       g.radius = radii[c];
-      for (int a = 0; a < 3; ++a) {
-        grid_axis& ax = g.axes[static_cast<std::size_t>(a)];
-        real lo = 0, extent = b.length[a];
-        if (!Boundary::is_periodic(a)) {
-          lo = p.size() ? p.position[0][a] : 0;
-          real hi = lo;
-          for (std::size_t i = 0; i < p.size(); ++i) {
-            lo = std::min(lo, p.position[i][a]);
-            hi = std::max(hi, p.position[i][a]);
-          }
-          extent = hi - lo;
-        }
-        // a query reaches at most 4 cells each way: R_i + R + skin <= 4 widths for any R_i
-        const real min_width = std::max(2 * g.radius + skin_, (radii.back() + g.radius + skin_) / 4);
-        ax.periodic = Boundary::is_periodic(a) ? 1 : 0;
-        ax.count = static_cast<std::int32_t>(std::clamp<real>(std::floor(extent / min_width), 1, 1024));
-        ax.origin = lo;
-        ax.width = ax.count > 1 ? extent / ax.count : min_width;
-      }
-      g.cells.assign(static_cast<std::size_t>(g.axes[0].count) * g.axes[1].count * g.axes[2].count);
+      // a query reaches at most R_max + R + skin: 4 cells each way
+      g.template lay_out<Boundary>(lo, hi, 2 * g.radius + skin_, radii.back() + g.radius + skin_);
+      g.cells.assign(g.cell_count());
     }
   }
 
@@ -326,37 +228,18 @@ private:
     const real ri = p.radius[i];
     for (const grid& g : grids_) {
       const real range = ri + g.radius + skin_, range2 = range * range;
-      std::array<std::array<std::int32_t, 9>, 3> c{};
-      std::array<std::size_t, 3> m{};
-      std::array<std::array<real, 9>, 3> gap2{}; // per listed cell, a lower bound of the squared distance along the axis
-      for (std::size_t a = 0; a < 3; ++a) {
-        const auto reach = static_cast<std::int32_t>(std::ceil(range / g.axes[a].width)); // <= 4 (make_grids)
-        m[a] = g.axes[a].around(g.axes[a].cell(x[a]), reach, c[a]);
-        for (std::size_t q = 0; q < m[a]; ++q) {
-          const real gq = g.axes[a].gap(x[a], c[a][q]);
-          gap2[a][q] = gq * gq;
+      g.for_each_cell_near(x, range, [&](std::size_t cell) {
+        for (const cell_entry& e : g.cells[cell]) {
+          if (e.sphere == i) continue;
+          vec3 d = x - e.reference;
+          b.minimum_image(d);
+          const real d2 = d.squaredNorm();
+          if (!(d2 < range2)) continue; // out of range of the class's largest radius
+          const index_t j = e.sphere;
+          const real s = ri + p.radius[j] + skin_; // as in_range
+          if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
         }
-      }
-      // A cell whose nearest point lies out of range holds no candidate in range: it is not read
-      // (the candidates read, and their order, are those of reading every cell).
-      for (std::size_t az = 0; az < m[2]; ++az)
-        for (std::size_t ay = 0; ay < m[1]; ++ay) {
-          const real gyz = gap2[2][az] + gap2[1][ay];
-          if (!(gyz < range2)) continue;
-          for (std::size_t ax = 0; ax < m[0]; ++ax) {
-            if (!(gyz + gap2[0][ax] < range2)) continue;
-            for (const cell_entry& e : g.cells[g.flat(c[0][ax], c[1][ay], c[2][az])]) {
-              if (e.sphere == i) continue;
-              vec3 d = x - e.reference;
-              b.minimum_image(d);
-              const real d2 = d.squaredNorm();
-              if (!(d2 < range2)) continue; // out of range of the class's largest radius
-              const index_t j = e.sphere;
-              const real s = ri + p.radius[j] + skin_; // as in_range
-              if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
-            }
-          }
-        }
+      });
     }
   }
 

@@ -1,15 +1,15 @@
 #pragma once
 // Verlet list with a skin, built from cell lists: one grid per species (size class), each
-// with cells fitted to that species' diameter. A sphere of species a looks for partners of
+// with cells fitted to that species' diameter (neighbor/cell_grid.hpp, the grid the skip
+// engine's rows bin their references in too; cells are also at least a quarter of the widest
+// reach, so a query spans at most 9 cells per axis). A sphere of species a looks for partners of
 // species b in b's grid with a stencil just wide enough for R_a + R_b,max + skin, so large
 // spheres never sweep the small spheres' box with huge cells, and small spheres never scan
 // oversized cells (the idea of LAMMPS's `neigh_modify multi`). The list is rebuilt only when
 // some sphere moved more than half the skin since the last build.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
-#include <limits>
 #include <utility>
 #include <vector>
 
@@ -55,17 +55,17 @@ struct verlet_list {
       r_max_[p.species[i]] = std::max(r_max_[p.species[i]], p.radius[i]);
     }
 
-    // Region: the periodic box, or the bounding box of the spheres on open axes.
-    vec3 lo = vec3::Constant(std::numeric_limits<real>::max()), hi = -lo;
-    for (const auto& x : p.position) { lo = lo.cwiseMin(x); hi = hi.cwiseMax(x); }
-    for (int a = 0; a < 3; ++a)
-      if (Bnd::is_periodic(a)) { lo[a] = 0; hi[a] = bnd.length[a]; }
-
+    // One grid per species over the periodic box, or the spheres' bounding box on open axes.
+    const auto [lo, hi] = grid_region(p.position, bnd);
+    const real r_widest = *std::max_element(r_max_.begin(), r_max_.end());
     grids_.resize(ns);
     for (std::size_t s = 0; s < ns; ++s) {
       if (members_[s].empty()) continue;
-      grids_[s].layout(lo, hi, 2 * r_max_[s] + skin, Bnd::periodic_mask);
-      grids_[s].fill(p.position, members_[s]);
+      cell_grid<index_t>& g = grids_[s];
+      g.lay_out<Bnd>(lo, hi, 2 * r_max_[s] + skin, r_widest + r_max_[s] + skin);
+      const auto& m = members_[s];
+      g.cells.fill(g.cell_count(), m.size(), [&](std::size_t k) { return g.cell_index(p.position[m[k]]); },
+                   [&](std::size_t k) { return m[k]; });
     }
   }
 
@@ -77,34 +77,16 @@ struct verlet_list {
     const real ri = p.radius[i];
     for (std::size_t s = 0; s < grids_.size(); ++s) {
       if (members_[s].empty()) continue;
-      const cell_grid& g = grids_[s];
-      const real reach = ri + r_max_[s] + skin;
-      std::array<int, 3> c0, c1;
-      for (int a = 0; a < 3; ++a) {
-        const int c = static_cast<int>(std::floor((xi[a] - g.origin[a]) / g.size[a]));
-        const int w = static_cast<int>(std::ceil(reach / g.size[a]));
-        if (Bnd::is_periodic(a)) {
-          if (2 * w + 1 >= g.cells[a]) { c0[a] = 0; c1[a] = g.cells[a] - 1; } // whole axis once
-          else { c0[a] = c - w; c1[a] = c + w; }
-        } else {
-          c0[a] = std::max(0, c - w);
-          c1[a] = std::min(g.cells[a] - 1, c + w);
+      const cell_grid<index_t>& g = grids_[s];
+      g.for_each_cell_near(xi, ri + r_max_[s] + skin, [&](std::size_t cell) {
+        for (const index_t j : g.cells[cell]) {
+          if (j <= i) continue;
+          vec3 d = xi - p.position[j];
+          bnd.minimum_image(d);
+          const real cut = ri + p.radius[j] + skin;
+          if (d.squaredNorm() < cut * cut) row.push_back(j);
         }
-      }
-      for (int cz = c0[2]; cz <= c1[2]; ++cz)
-        for (int cy = c0[1]; cy <= c1[1]; ++cy)
-          for (int cx = c0[0]; cx <= c1[0]; ++cx) {
-            const int cell = g.linear(wrap_cell(cx, g.cells[0]), wrap_cell(cy, g.cells[1]),
-                                      wrap_cell(cz, g.cells[2]));
-            for (index_t k = g.start[cell]; k < g.start[cell + 1]; ++k) {
-              const index_t j = g.items[k];
-              if (j <= i) continue;
-              vec3 d = xi - p.position[j];
-              bnd.minimum_image(d);
-              const real cut = ri + p.radius[j] + skin;
-              if (d.squaredNorm() < cut * cut) row.push_back(j);
-            }
-          }
+      });
     }
     std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
   }
@@ -146,12 +128,10 @@ struct verlet_list {
   }
 
 private:
-  static int wrap_cell(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
-
   std::vector<vec3> reference_;
   std::vector<std::vector<index_t>> members_;
   std::vector<real> r_max_;
-  std::vector<cell_grid> grids_;
+  std::vector<cell_grid<index_t>> grids_;
   std::size_t builds_ = 0;
 };
 
