@@ -74,18 +74,41 @@ struct grid_axis {
     return std::max<real>(0, g - 1e-7 * width);
   }
 
-  /// The distinct cells within `reach` cells of c (wrapped or clipped), in increasing offset,
-  /// or the whole axis once when it has no more than 2 reach + 1 cells. reach <= 4.
-  std::size_t around(std::int32_t c, std::int32_t reach, std::array<std::int32_t, 9>& out) const {
+  /// The cells within `range` of x (range <= 4 widths: at most 9), in increasing offset from
+  /// x's cell, wrapped or clipped, or the whole axis once when it has no more than 2 reach + 1
+  /// cells; with each, a lower bound of the squared distance from x to its points along the
+  /// axis (gap()). Returns how many.
+  std::size_t near(real x, real range, std::array<std::int32_t, 9>& cells, std::array<real, 9>& gap2) const {
+    const auto reach = static_cast<std::int32_t>(std::ceil(range / width));
     assert(reach <= 4);
     if (2 * reach + 1 >= count) { // the whole axis
-      for (std::int32_t e = 0; e < count && e < 9; ++e) out[static_cast<std::size_t>(e)] = e;
-      return static_cast<std::size_t>(std::min(count, 9));
+      const auto n = static_cast<std::size_t>(std::min(count, 9));
+      for (std::size_t e = 0; e < n; ++e) {
+        cells[e] = static_cast<std::int32_t>(e);
+        const real g = gap(x, cells[e]);
+        gap2[e] = g * g;
+      }
+      return n;
     }
+    // x lies u past the low face of cell c0, unwrapped (a periodic x rounded onto the box's far
+    // face, or beyond it, keeps its offsets: cell c0 + d wraps to the same cell as cell(x) + d)
+    // or clamped (beyond an end, u < 0 or u > width): a point in the cell d > 0 cells up lies at
+    // least d width - u away, d < 0 cells down at least u - (d + 1) width, less 1e-7 of a width.
+    const auto raw = static_cast<std::int64_t>(std::floor((x - origin) / width));
+    const std::int64_t c0 = periodic ? raw : std::clamp<std::int64_t>(raw, 0, count - 1);
+    const real u = x - (origin + static_cast<real>(c0) * width);
+    const std::int32_t c = cell(x);
     std::size_t k = 0;
-    for (std::int32_t e = c - reach; e <= c + reach; ++e) { // count > 2 reach + 1: one wrap at most
-      if (e >= 0 && e < count) out[k++] = e;
-      else if (periodic) out[k++] = e < 0 ? e + count : e - count;
+    for (std::int32_t d = -reach; d <= reach; ++d) {
+      std::int32_t e = c + d; // count > 2 reach + 1: one wrap at most
+      if (e < 0 || e >= count) {
+        if (!periodic) continue;
+        e += e < 0 ? count : -count;
+      }
+      const real g = d > 0 ? d * width - u : (d < 0 ? u - (d + 1) * width : real(0));
+      const real gm = std::max<real>(0, g - 1e-7 * width);
+      cells[k] = e;
+      gap2[k++] = gm * gm;
     }
     return k;
   }
@@ -223,14 +246,7 @@ struct cell_grid {
     std::array<std::array<std::int32_t, 9>, 3> c;
     std::array<std::array<real, 9>, 3> gap2;
     std::array<std::size_t, 3> m;
-    for (std::size_t a = 0; a < 3; ++a) {
-      const auto reach = static_cast<std::int32_t>(std::ceil(range / axes[a].width));
-      m[a] = axes[a].around(axes[a].cell(x[a]), reach, c[a]);
-      for (std::size_t q = 0; q < m[a]; ++q) {
-        const real gq = axes[a].gap(x[a], c[a][q]);
-        gap2[a][q] = gq * gq;
-      }
-    }
+    for (std::size_t a = 0; a < 3; ++a) m[a] = axes[a].near(x[a], range, c[a], gap2[a]);
     for (std::size_t az = 0; az < m[2]; ++az)
       for (std::size_t ay = 0; ay < m[1]; ++ay) {
         const real gyz = gap2[2][az] + gap2[1][ay];
