@@ -36,9 +36,24 @@ struct particle_store {
 
   /// f(field) for every per-particle array, always in this order (a checkpoint's layout).
   template <class F>
-  void for_each_field(F&& f) { fields(*this, f); }
+  void for_each_field(F&& f) { fields([&](auto, auto& field) { f(field); }, *this); }
   template <class F>
-  void for_each_field(F&& f) const { fields(*this, f); }
+  void for_each_field(F&& f) const { fields([&](auto, const auto& field) { f(field); }, *this); }
+
+  /// f(field of a, field of b) for every per-particle array of two stores, in the order of
+  /// for_each_field (copying spheres between stores of one layout).
+  template <class F, class A, class B>
+  static void zip_fields(F&& f, A& a, B& b) {
+    fields([&](auto, auto& x, auto& y) { f(x, y); }, a, b);
+  }
+  /// The same for the arrays that change as a sphere moves: position, velocity, force, and
+  /// spin and torque with rotation (radius, mass, species and inertia stay).
+  template <class F, class A, class B>
+  static void zip_moving_fields(F&& f, A& a, B& b) {
+    fields([&](auto moving, auto& x, auto& y) {
+      if constexpr (decltype(moving)::value) f(x, y);
+    }, a, b);
+  }
 
   /// Append a solid sphere of given radius and density; returns its index.
   index_t add(const vec3& x, const vec3& v, real r, real density, species_t s = 0) {
@@ -66,12 +81,16 @@ struct particle_store {
   }
 
 private:
-  template <class Self, class F>
-  static void fields(Self& p, F& f) {
-    f(p.position); f(p.velocity); f(p.force);
-    f(p.radius); f(p.mass); f(p.inv_mass); f(p.species);
+  /// The one list of the fields: f(moving, field of each store...), where moving is
+  /// std::true_type for the arrays that change as a sphere moves.
+  template <class F, class... Stores>
+  static void fields(F&& f, Stores&... s) {
+    using moves = std::true_type;
+    using stays = std::false_type;
+    f(moves{}, s.position...); f(moves{}, s.velocity...); f(moves{}, s.force...);
+    f(stays{}, s.radius...); f(stays{}, s.mass...); f(stays{}, s.inv_mass...); f(stays{}, s.species...);
     if constexpr (Rotation) {
-      f(p.rotation.omega); f(p.rotation.torque); f(p.rotation.inv_inertia);
+      f(moves{}, s.rotation.omega...); f(moves{}, s.rotation.torque...); f(stays{}, s.rotation.inv_inertia...);
     }
   }
 };

@@ -40,11 +40,11 @@ public:
   /// Room for n spheres, none held: the fields never move while the engine runs (a slot's
   /// address stays valid when a pass wakes a sleeper).
   void assign(std::size_t n) {
-    fields(p, p, [n](auto& to, const auto&) {
+    Particles::zip_fields([n](auto& to, const auto&) {
       using T = typename std::decay_t<decltype(to)>::value_type;
       if constexpr (std::is_arithmetic_v<T>) to.assign(n, T{});
       else to.assign(n, T::Zero());
-    });
+    }, p, p);
     reference.assign(n, vec3::Zero());
     scratch.assign(n, {});
     touched_at.assign(n, -1);
@@ -57,13 +57,13 @@ public:
 
   /// Slot a takes every field of sphere i of the store q and the reference r.
   void read(const Particles& q, std::size_t i, std::size_t a, const vec3& r) {
-    fields(p, q, [&](auto& to, const auto& from) { to[a] = from[i]; });
+    Particles::zip_fields([&](auto& to, const auto& from) { to[a] = from[i]; }, p, q);
     reference[a] = r;
   }
   /// Sphere i of the store q gets slot a's changing fields (position, velocity, force, spin,
   /// torque; the others are the store's own).
   void write(Particles& q, std::size_t i, std::size_t a) const {
-    dynamic_fields(q, p, [&](auto& to, const auto& from) { to[i] = from[a]; });
+    Particles::zip_moving_fields([&](auto& to, const auto& from) { to[i] = from[a]; }, q, p);
   }
 
   /// The first k slots are held; their fields are to be read.
@@ -79,7 +79,7 @@ public:
   void remove(std::size_t a) {
     const std::size_t last = --size_;
     if (a == last) return;
-    fields(p, p, [&](auto& to, const auto&) { to[a] = to[last]; });
+    Particles::zip_fields([&](auto& to, const auto&) { to[a] = to[last]; }, p, p);
     reference[a] = reference[last];
     scratch[a] = scratch[last];
     touched_at[a] = touched_at[last];
@@ -92,28 +92,6 @@ public:
   }
 
 private:
-  /// f(field of a, field of b) for the fields that change while a sphere is awake.
-  template <class A, class B, class F>
-  static void dynamic_fields(A& a, B& b, F&& f) {
-    f(a.position, b.position);
-    f(a.velocity, b.velocity);
-    f(a.force, b.force);
-    if constexpr (has_rotation) {
-      f(a.rotation.omega, b.rotation.omega);
-      f(a.rotation.torque, b.rotation.torque);
-    }
-  }
-  /// f(field of a, field of b) for every field.
-  template <class A, class B, class F>
-  static void fields(A& a, B& b, F&& f) {
-    dynamic_fields(a, b, f);
-    f(a.radius, b.radius);
-    f(a.mass, b.mass);
-    f(a.inv_mass, b.inv_mass);
-    f(a.species, b.species);
-    if constexpr (has_rotation) f(a.rotation.inv_inertia, b.rotation.inv_inertia);
-  }
-
   std::size_t size_ = 0;
 };
 
