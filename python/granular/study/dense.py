@@ -53,8 +53,17 @@ dof = err^4 / (err_a^4 / dof_a + err_b^4 / dof_b), and the two-sided p of Studen
 degrees of freedom; agree_95 = p >= 0.05 (with one run of a code and five blocks, dof ~ 4, so the
 95 % bound is 2.8 err rather than the normal 2 err).
 
+Pooled over states (--pool STATE...: states to pool, default all those read; kind "pooled", state
+"pooled"): where a gap between two codes is a property of the codes it is there in every state,
+so the per-state gaps g_s with errors e_s are pooled with inverse-variance weights w_s = 1/e_s^2:
+gap = sum w_s g_s / W, err = 1 / sqrt(W), W = sum w_s, dof by Satterthwaite
+W^2 / sum (w_s^2 / dof_s), and chi2_dof = sum w_s (g_s - gap)^2 / (S - 1) tests whether the S
+states share one gap (p_states, chi-square with S - 1 degrees of freedom: a small p_states says the
+gap depends on the state, and the pooled value is only an average over them).
+
 Outputs in --out: frames.csv (every frame of every run), runs.csv (per run and observable),
-summary.csv (kind "code": per code; kind "gap": per pair), summary.md (one table per state).
+summary.csv (kind "code": per code; kind "gap": per pair; kind "pooled": per pair, over states),
+summary.md (one table per state, and one of the pooled gaps).
 
 tau_int (Sokal, "Monte Carlo methods in statistical mechanics", 1997, section 3; in frames):
 tau_int(W) = 1/2 + sum_{t=1..W} rho(t), rho the normalised autocorrelation of the series, at the
@@ -395,6 +404,32 @@ def gap_rows(codes):
     return rows
 
 
+def pooled_gap_rows(gaps, states=None):
+    """kind 'pooled' rows: per pair and observable, the gaps of the given states (default: all)
+    pooled with inverse-variance weights, and the chi-square of their spread (module docstring)."""
+    rows = []
+    chosen = [g for g in gaps if states is None or g["state"] in states]
+    keys = sorted({(g["name"], g["observable"]) for g in chosen})
+    for name, key in keys:
+        g = [r for r in chosen if r["name"] == name and r["observable"] == key and r["err"] > 0]
+        if len(g) < 2:
+            continue
+        w = [1.0 / r["err"] ** 2 for r in g]
+        total = math.fsum(w)
+        gap = math.fsum(wi * r["value"] for wi, r in zip(w, g)) / total
+        err = 1.0 / math.sqrt(total)
+        den = math.fsum(wi * wi / r["dof"] for wi, r in zip(w, g)) if all(r["dof"] > 0 for r in g) else math.nan
+        dof = total * total / den if den > 0 else math.nan
+        chi2 = math.fsum(wi * (r["value"] - gap) ** 2 for wi, r in zip(w, g))
+        z = gap / err
+        p = two_sided_p(z, dof)
+        rows.append({"state": "pooled", "kind": "pooled", "name": name, "observable": key, "value": gap, "err": err,
+                     "z": z, "dof": dof, "p": p, "agree_95": bool(p >= 0.05) if math.isfinite(p) else None,
+                     "chi2_dof": chi2 / (len(g) - 1), "p_states": float(scipy_stats.chi2.sf(chi2, len(g) - 1)),
+                     "states": " ".join(r["state"] for r in g)})
+    return rows
+
+
 # ---------------------------------------------------------------------------------------------
 # Tables
 
@@ -418,7 +453,7 @@ def markdown(summary):
     """One table per state: the codes' values and the gaps, z in units of the gap's error and
     Student's two-sided p (bold below 0.05)."""
     out = []
-    for state, s in summary.groupby("state", sort=True):
+    for state, s in summary[summary["kind"] != "pooled"].groupby("state", sort=True):
         codes = [c for c in CODES if c in set(s.loc[s["kind"] == "code", "name"])]
         pairs = [f"{a}-{b}" for a, b in PAIRS if f"{a}-{b}" in set(s.loc[s["kind"] == "gap", "name"])]
         counts = {c: int(s[(s["kind"] == "code") & (s["name"] == c)]["realisations"].iloc[0]) for c in codes}
@@ -429,14 +464,38 @@ def markdown(summary):
             for kind, names in (("code", codes), ("gap", pairs)):
                 for name in names:
                     r = s[(s["kind"] == kind) & (s["name"] == name) & (s["observable"] == key)].iloc[0]
-                    cell = format_pm(r["value"], r["err"], scale, signed=kind == "gap")
-                    if kind == "gap" and math.isfinite(r["z"]):
-                        cell += f" ({r['z']:+.1f}σ, p {r['p']:.2g})" if math.isfinite(r["p"]) else f" ({r['z']:+.1f}σ)"
-                        cell = f"**{cell}**" if r["agree_95"] is False else cell
-                    cells.append(cell)
+                    cells.append(gap_cell(r, scale) if kind == "gap" else format_pm(r["value"], r["err"], scale))
             out.append(f"| {label} | " + " | ".join(cells) + " |")
         out.append("")
-    return "\n".join(out)
+    return "\n".join(out + pooled_markdown(summary[summary["kind"] == "pooled"]))
+
+
+def gap_cell(r, scale):
+    """'gap ± err (z σ, p P)', bold where the codes disagree at 95 %."""
+    cell = format_pm(r["value"], r["err"], scale, signed=True)
+    if math.isfinite(r["z"]):
+        cell += f" ({r['z']:+.1f}σ, p {r['p']:.2g})" if math.isfinite(r["p"]) else f" ({r['z']:+.1f}σ)"
+        cell = f"**{cell}**" if r["agree_95"] is False else cell
+    return cell
+
+
+def pooled_markdown(pooled_rows):
+    """The table of the gaps pooled over states, with the chi-square p of their spread."""
+    if pooled_rows.empty:
+        return []
+    pairs = [f"{a}-{b}" for a, b in PAIRS if f"{a}-{b}" in set(pooled_rows["name"])]
+    states = pooled_rows["states"].iloc[0]
+    out = [f"### pooled over states ({states})", "",
+           "| observable | " + " | ".join(f"{p.replace('-', ' − ')} (p of the states' spread)" for p in pairs) + " |",
+           "|---" * (1 + len(pairs)) + "|"]
+    for key, (label, scale) in OBSERVABLES.items():
+        cells = []
+        for name in pairs:
+            r = pooled_rows[(pooled_rows["name"] == name) & (pooled_rows["observable"] == key)]
+            cells.append(f"{gap_cell(r.iloc[0], scale)} ({r.iloc[0]['p_states']:.2g})" if len(r) else "")
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    out.append("")
+    return out
 
 
 def write_tables(out, frames, runs_table, summary):
@@ -472,7 +531,8 @@ def run_table(run, settle, block, until, log):
     return table
 
 
-def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, phase_align=True, log=None):
+def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, phase_align=True, log=None,
+            pool=None):
     """(frames, runs table, summary) of every run under root (module docstring)."""
     frames, rows = [], []
     for run in find_runs(root, codes, unfinished):
@@ -494,7 +554,12 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
         raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     runs_table = pd.DataFrame(rows)
     codes_found = code_rows(runs_table)
-    summary = pd.DataFrame(codes_found + gap_rows(codes_found))
+    gaps = gap_rows(codes_found)
+    missing = sorted(set(pool or ()) - set(runs_table["state"]))
+    if missing:
+        raise ValueError(f"--pool: no run of state {', '.join(missing)} (states read: "
+                         f"{', '.join(sorted(set(runs_table['state'])))})")
+    summary = pd.DataFrame(codes_found + gaps + pooled_gap_rows(gaps, pool))
     return pd.concat(frames, ignore_index=True), runs_table, in_table_order(summary)
 
 
@@ -502,8 +567,9 @@ def in_table_order(summary):
     """Rows by state, then the codes and the pairs in the order of CODES and PAIRS, then the
     observables in the order of OBSERVABLES."""
     names = list(CODES) + [f"{a}-{b}" for a, b in PAIRS]
-    key = {"name": names.index, "observable": list(OBSERVABLES).index}
-    return summary.sort_values(["state", "name", "observable"], key=lambda c: c.map(key[c.name]) if c.name in key else c,
+    kinds = ["code", "gap", "pooled"]
+    key = {"kind": kinds.index, "name": names.index, "observable": list(OBSERVABLES).index}
+    return summary.sort_values(["state", "kind", "name", "observable"], key=lambda c: c.map(key[c.name]) if c.name in key else c,
                                kind="stable").reset_index(drop=True)
 
 
@@ -537,6 +603,8 @@ def add_arguments(p):
                         "is left out)")
     p.add_argument("--no-phase-align", dest="phase_align", action="store_false",
                    help="blocks of exactly --block, not rounded to whole cycles of the frames' drive phase")
+    p.add_argument("--pool", nargs="+", metavar="STATE",
+                   help="states whose gaps are pooled (default: every state read; two or more are needed)")
     p.add_argument("--until", type=positive_float, default=math.inf,
                    help="frames after this time are dropped [s] (default: none), e.g. to compare codes over one span")
 
@@ -544,7 +612,7 @@ def add_arguments(p):
 def run(args):
     try:
         frames, runs_table, summary = analyse(args.runs, args.settle, args.block, tuple(args.codes), args.unfinished,
-                                              args.until, args.phase_align, log=sys.stderr)
+                                              args.until, args.phase_align, log=sys.stderr, pool=args.pool)
     except ValueError as err:
         print(f"granular.study dense: {err}", file=sys.stderr)
         return 2

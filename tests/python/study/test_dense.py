@@ -210,6 +210,30 @@ def test_pooling_of_realisations_and_the_gaps():
     assert step["dof"] == 1  # its error is the scatter of 2 realisations
 
 
+def test_gaps_pooled_over_states_with_inverse_variance_weights():
+    def gap(state, value, err, dof, name="lammps-skip"):
+        return {"state": state, "kind": "gap", "name": name, "observable": "psi6", "value": value, "err": err,
+                "dof": dof}
+    gaps = [gap("a", 0.03, 0.01, 4), gap("b", 0.00, 0.02, 10), gap("c", 0.5, 0.1, 3), gap("a", 0.01, 0.01, 4, "step-skip")]
+    rows = dense.pooled_gap_rows(gaps, states={"a", "b"})
+    assert len(rows) == 1  # step-skip has one state of the two: nothing to pool
+    r = rows[0]
+    w = (1 / 0.01 ** 2, 1 / 0.02 ** 2)  # 10000, 2500
+    assert r["value"] == pytest.approx((w[0] * 0.03 + 0) / sum(w))  # 0.024
+    assert r["err"] == pytest.approx(1 / math.sqrt(sum(w)))
+    assert r["dof"] == pytest.approx(sum(w) ** 2 / (w[0] ** 2 / 4 + w[1] ** 2 / 10))
+    chi2 = w[0] * (0.03 - 0.024) ** 2 + w[1] * 0.024 ** 2
+    assert r["chi2_dof"] == pytest.approx(chi2) and r["p_states"] == pytest.approx(scipy_stats.chi2.sf(chi2, 1))
+    assert r["states"] == "a b" and r["p"] == pytest.approx(dense.two_sided_p(r["value"] / r["err"], r["dof"]))
+    # with state c, whose gap lies 5 sigma off the others: the spread between states shows
+    r = {x["name"]: x for x in dense.pooled_gap_rows(gaps)}["lammps-skip"]
+    assert r["states"] == "a b c" and r["p_states"] < 1e-4
+    # equal gaps in every state: the spread is nothing, and the pooled error shrinks as 1/sqrt(S)
+    r = dense.pooled_gap_rows([gap(s, 0.02, 0.01, 5) for s in "abcd"])[0]
+    assert r["value"] == pytest.approx(0.02) and r["err"] == pytest.approx(0.005)
+    assert r["chi2_dof"] == pytest.approx(0) and r["dof"] == pytest.approx(20)
+
+
 def test_student_t_gap_test_against_textbook_values():
     # t_{0.975} = 2.776 at 4 dof, 2.228 at 10, 1.960 for the normal: p = 0.05 there
     assert dense.two_sided_p(2.7764451, 4) == pytest.approx(0.05, rel=1e-6)
@@ -296,6 +320,28 @@ def test_command_on_a_synthetic_runs_folder(tmp_path, study):
     assert len(frames) == 6 * 30 and frames["t"].max() == pytest.approx(3.0)
     assert "| Psi6 (large) | 1 ± 0 | 1 ± 0 | 1 ± 0 | +0 ± 0 | +0 ± 0 | +0 ± 0 |" in out
     assert (tmp_path / "out" / "summary.md").read_text() in out + "\n"
+
+
+def test_command_pools_the_gaps_of_two_states(tmp_path, study):
+    needs_core()
+    root = tmp_path / "runs"
+    for state in ("one", "two", "three"):
+        for j, code in enumerate(("lammps", "skip")):
+            write_run(str(root), state, 0, code, 30, seed=len(state) * 7 + j)
+    args = ("dense", root, "--out", tmp_path / "out", "--settle", "0.5", "--block", "0.5")
+    rc, out, err = study(*args, "--pool", "one", "two")
+    assert rc == 0, err
+    summary = pd.read_csv(tmp_path / "out" / "summary.csv")
+    pooled = summary[summary["kind"] == "pooled"]
+    assert set(pooled["name"]) == {"lammps-skip"} and set(pooled["states"]) == {"one two"}
+    t = summary[summary["observable"] == "T_h_small"]
+    g = t[t["kind"] == "gap"].set_index("state")
+    w = 1 / g.loc[["one", "two"], "err"] ** 2
+    p = t[t["kind"] == "pooled"].iloc[0]
+    assert p["value"] == pytest.approx((w * g.loc[["one", "two"], "value"]).sum() / w.sum(), rel=1e-5)
+    assert "### pooled over states (one two)" in out
+    rc, _, err = study(*args, "--pool", "one", "four")
+    assert rc == 2 and "four" in err and "states read: one, three, two" in err
 
 
 def test_unfinished_runs_are_read_on_request_without_their_last_frame(tmp_path, study):
