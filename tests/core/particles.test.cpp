@@ -103,3 +103,40 @@ TEST_CASE("a scene without walls has no wall state", "[core][scene]") {
   // The spheres did collide (they approach at 0.2 m/s from a 0.2 mm gap).
   CHECK(sim.particles().velocity[0].x() < 0);
 }
+
+TEST_CASE("two stores zipped: every field in for_each_field's order, the moving ones alone on request",
+          "[core][particles]") {
+  particle_store<true> a, b;
+  a.add(vec3(1, 2, 3), vec3(4, 5, 6), 5e-4, 1000.0, 1);
+  b.add(vec3::Zero(), vec3::Zero(), 1e-3, 2000.0, 0);
+  a.force[0] = vec3(7, 8, 9);
+  a.rotation.omega[0] = vec3(10, 11, 12);
+  a.rotation.torque[0] = vec3(13, 14, 15);
+  // the addresses of a's fields, in the order each visitor meets them
+  std::vector<const void*> every, zipped, moving;
+  a.for_each_field([&](const auto& field) { every.push_back(&field); });
+  particle_store<true>::zip_fields([&](auto& x, auto&) { zipped.push_back(&x); }, a, b);
+  CHECK(zipped == every);
+  particle_store<true>::zip_moving_fields([&](auto& x, auto&) { moving.push_back(&x); }, a, b);
+  CHECK(moving == std::vector<const void*>{&a.position, &a.velocity, &a.force, &a.rotation.omega, &a.rotation.torque});
+  // copying the moving fields of sphere 0 from a to b leaves b's radius, mass, species and 1/I
+  particle_store<true>::zip_moving_fields([](auto& to, const auto& from) { to[0] = from[0]; }, b, a);
+  CHECK(b.position[0] == a.position[0]);
+  CHECK(b.velocity[0] == a.velocity[0]);
+  CHECK(b.force[0] == a.force[0]);
+  CHECK(b.rotation.omega[0] == a.rotation.omega[0]);
+  CHECK(b.rotation.torque[0] == a.rotation.torque[0]);
+  CHECK(b.radius[0] == 1e-3);
+  CHECK(b.species[0] == 0);
+  CHECK(b.rotation.inv_inertia[0] != a.rotation.inv_inertia[0]);
+  particle_store<true>::zip_fields([](auto& to, const auto& from) { to[0] = from[0]; }, b, a);
+  CHECK(b.radius[0] == a.radius[0]);
+  CHECK(b.mass[0] == a.mass[0]);
+  CHECK(b.species[0] == 1);
+  CHECK(b.rotation.inv_inertia[0] == a.rotation.inv_inertia[0]);
+  // a frictionless store has no spin or torque to visit
+  particle_store<false> c, d;
+  int n = 0;
+  particle_store<false>::zip_moving_fields([&](auto&, auto&) { ++n; }, c, d);
+  CHECK(n == 3);
+}
