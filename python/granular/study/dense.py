@@ -47,11 +47,14 @@ Per code (realisations pooled, K runs): the mean of the run values, with
   chi2_dof    = sum_k (m_k - m)^2 / err_k^2 / (K - 1): about 1 when the block errors explain the
                scatter of the realisations.
   dof         = its degrees of freedom: K - 1 when err is err_between, else sum_k (blocks_k - 1).
-Per pair of codes (a, b): gap = m_a - m_b, err = sqrt(err_a^2 + err_b^2) (independent runs),
-z = gap / err, dof by Welch and Satterthwaite (Welch 1947, Biometrika 34, 28),
-dof = err^4 / (err_a^4 / dof_a + err_b^4 / dof_b), and the two-sided p of Student's t with dof
-degrees of freedom; agree_95 = p >= 0.05 (with one run of a code and five blocks, dof ~ 4, so the
-95 % bound is 2.8 err rather than the normal 2 err).
+"granular" is the two engines' realisations pooled as one code's (where both ran): the same model
+in other rounding, whose runs from one data file are unrelated after a few milliseconds
+(benchmarks/lammps_scene/divergence.py), so its K is the two engines' runs together.
+Per pair of codes (a, b), lammps against each engine and against granular, and step against skip:
+gap = m_a - m_b, err = sqrt(err_a^2 + err_b^2) (independent runs), z = gap / err, dof by Welch and
+Satterthwaite (Welch 1947, Biometrika 34, 28), dof = err^4 / (err_a^4 / dof_a + err_b^4 / dof_b),
+and the two-sided p of Student's t with dof degrees of freedom; agree_95 = p >= 0.05 (with one run
+of a code and five blocks, dof ~ 4, so the 95 % bound is 2.8 err rather than the normal 2 err).
 
 Pooled over states (--pool STATE...: states to pool, default all those read; kind "pooled", state
 "pooled"): where a gap between two codes is a property of the codes it is there in every state,
@@ -83,7 +86,12 @@ from .runs import load_json
 from .stats import exact_mean, standard_error
 
 CODES = ("lammps", "skip", "step")
-PAIRS = (("lammps", "skip"), ("lammps", "step"), ("step", "skip"))
+# granular's two engines pooled: the same model in other arithmetic, whose runs from one data
+# file part within a few milliseconds (benchmarks/lammps_scene/divergence.py), so their
+# realisations are independent draws of one code
+GRANULAR = ("granular", ("skip", "step"))
+NAMES = CODES + (GRANULAR[0],)
+PAIRS = (("lammps", "skip"), ("lammps", "step"), ("step", "skip"), ("lammps", "granular"))
 SPECIES = (("large", 1), ("small", 2))
 # observable: (label of the markdown table, scale of the table's numbers)
 OBSERVABLES = {
@@ -371,16 +379,26 @@ def two_sided_p(z, dof):
     return float(2 * scipy_stats.t.sf(abs(z), dof))
 
 
+def code_row(state, name, key, g):
+    """kind 'code' row of the runs g of one state, code (or both engines) and observable."""
+    g = g.sort_values(["code", "realisation"])
+    mean, err, within, between, chi2, k = pooled(g["mean"], g["err"])
+    dof = pooled_dof(k, err, between, g["blocks"])
+    ids = [str(r) if name != GRANULAR[0] else f"{c}:{r}" for c, r in zip(g["code"], g["realisation"])]
+    return {"state": state, "kind": "code", "name": name, "observable": key, "value": mean, "err": err,
+            "err_within": within, "err_between": between, "chi2_dof": chi2, "realisations": k, "dof": dof,
+            "realisation_ids": " ".join(ids)}
+
+
 def code_rows(runs_table):
-    """kind 'code' rows: per state, code and observable, the realisations pooled."""
-    rows = []
-    for (state, code, key), g in runs_table.groupby(["state", "code", "observable"], sort=True):
-        g = g.sort_values("realisation")
-        mean, err, within, between, chi2, k = pooled(g["mean"], g["err"])
-        dof = pooled_dof(k, err, between, g["blocks"])
-        rows.append({"state": state, "kind": "code", "name": code, "observable": key, "value": mean, "err": err,
-                     "err_within": within, "err_between": between, "chi2_dof": chi2, "realisations": k, "dof": dof,
-                     "realisation_ids": " ".join(str(r) for r in g["realisation"])})
+    """kind 'code' rows: per state, code and observable, the realisations pooled; and, where
+    both engines ran, 'granular': the realisations of both pooled."""
+    rows = [code_row(state, code, key, g)
+            for (state, code, key), g in runs_table.groupby(["state", "code", "observable"], sort=True)]
+    engines = runs_table[runs_table["code"].isin(GRANULAR[1])]
+    for (state, key), g in engines.groupby(["state", "observable"], sort=True):
+        if set(g["code"]) == set(GRANULAR[1]):
+            rows.append(code_row(state, GRANULAR[0], key, g))
     return rows
 
 
@@ -454,7 +472,7 @@ def markdown(summary):
     Student's two-sided p (bold below 0.05)."""
     out = []
     for state, s in summary[summary["kind"] != "pooled"].groupby("state", sort=True):
-        codes = [c for c in CODES if c in set(s.loc[s["kind"] == "code", "name"])]
+        codes = [c for c in NAMES if c in set(s.loc[s["kind"] == "code", "name"])]
         pairs = [f"{a}-{b}" for a, b in PAIRS if f"{a}-{b}" in set(s.loc[s["kind"] == "gap", "name"])]
         counts = {c: int(s[(s["kind"] == "code") & (s["name"] == c)]["realisations"].iloc[0]) for c in codes}
         head = [f"{c} ({counts[c]} run{'s' * (counts[c] != 1)})" for c in codes] + [p.replace("-", " − ") for p in pairs]
@@ -555,6 +573,8 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
     runs_table = pd.DataFrame(rows)
     codes_found = code_rows(runs_table)
     gaps = gap_rows(codes_found)
+    if pool is not None and len(set(pool)) < 2:
+        raise ValueError(f"--pool {' '.join(pool)}: pooling needs two or more states")
     missing = sorted(set(pool or ()) - set(runs_table["state"]))
     if missing:
         raise ValueError(f"--pool: no run of state {', '.join(missing)} (states read: "
@@ -564,9 +584,9 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
 
 
 def in_table_order(summary):
-    """Rows by state, then the codes and the pairs in the order of CODES and PAIRS, then the
+    """Rows by state, then the codes and the pairs in the order of NAMES and PAIRS, then the
     observables in the order of OBSERVABLES."""
-    names = list(CODES) + [f"{a}-{b}" for a, b in PAIRS]
+    names = list(NAMES) + [f"{a}-{b}" for a, b in PAIRS]
     kinds = ["code", "gap", "pooled"]
     key = {"kind": kinds.index, "name": names.index, "observable": list(OBSERVABLES).index}
     return summary.sort_values(["state", "kind", "name", "observable"], key=lambda c: c.map(key[c.name]) if c.name in key else c,

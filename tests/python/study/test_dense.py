@@ -197,7 +197,7 @@ def test_pooling_of_realisations_and_the_gaps():
                          for r, v in enumerate(vals)])
     codes = dense.code_rows(runs)
     gaps = {g["name"]: g for g in dense.gap_rows(codes)}
-    assert set(gaps) == {"lammps-skip", "lammps-step", "step-skip"}
+    assert set(gaps) == {"lammps-skip", "lammps-step", "step-skip", "lammps-granular"}
     assert gaps["lammps-skip"]["value"] == pytest.approx(0.10)
     assert gaps["lammps-skip"]["err"] == pytest.approx(math.hypot(0.01 / math.sqrt(2), 0.01 / math.sqrt(2)))
     assert gaps["lammps-skip"]["agree_95"] is False
@@ -208,6 +208,14 @@ def test_pooling_of_realisations_and_the_gaps():
     assert gaps["step-skip"]["value"] == pytest.approx(0.05)
     assert step["err"] == pytest.approx(0.01)  # between: stdev 0.01414 / sqrt 2 = 0.01 > within 0.00707
     assert step["dof"] == 1  # its error is the scatter of 2 realisations
+    # granular: the four runs of both engines as one code's
+    both = next(c for c in codes if c["name"] == "granular")
+    assert both["realisations"] == 4 and both["realisation_ids"] == "skip:0 skip:1 step:0 step:1"
+    assert both["value"] == pytest.approx(0.725)
+    assert both["err"] == pytest.approx(np.std([0.70, 0.70, 0.74, 0.76], ddof=1) / 2) and both["dof"] == 3
+    assert gaps["lammps-granular"]["value"] == pytest.approx(0.075)
+    # with one engine only, there is no granular row
+    assert all(c["name"] != "granular" for c in dense.code_rows(runs[runs["code"] != "step"]))
 
 
 def test_gaps_pooled_over_states_with_inverse_variance_weights():
@@ -311,14 +319,16 @@ def test_command_on_a_synthetic_runs_folder(tmp_path, study):
     assert set(runs["blocks"]) == {5} and set(runs["t_from"]) == {0.6}  # 26 frames from 0.5 s: 5 blocks of 5
     summary = pd.read_csv(tmp_path / "out" / "summary.csv")
     gaps = summary[(summary["kind"] == "gap") & (summary["observable"] == "T_h_small")]
-    assert set(gaps["name"]) == {"lammps-skip", "lammps-step", "step-skip"}
+    assert set(gaps["name"]) == {"lammps-skip", "lammps-step", "step-skip", "lammps-granular"}
     # velocities all drawn with variance 0.05^2: every gap in T_h_small is noise, and its error is honest
     assert (gaps["z"].abs() < 4).all()
     t_h = summary[(summary["kind"] == "code") & (summary["observable"] == "T_h_small")]
-    assert np.allclose(t_h["value"], 0.05 ** 2, rtol=0.15) and set(t_h["realisations"]) == {2}
+    assert np.allclose(t_h["value"], 0.05 ** 2, rtol=0.15) and t_h.set_index("name")["realisations"].to_dict() == {
+        "lammps": 2, "skip": 2, "step": 2, "granular": 4}
     frames = pd.read_csv(tmp_path / "out" / "frames.csv")
     assert len(frames) == 6 * 30 and frames["t"].max() == pytest.approx(3.0)
-    assert "| Psi6 (large) | 1 ± 0 | 1 ± 0 | 1 ± 0 | +0 ± 0 | +0 ± 0 | +0 ± 0 |" in out
+    assert "| Psi6 (large) | 1 ± 0 | 1 ± 0 | 1 ± 0 | 1 ± 0 | +0 ± 0 | +0 ± 0 | +0 ± 0 | +0 ± 0 |" in out
+    assert "granular (4 runs)" in out
     assert (tmp_path / "out" / "summary.md").read_text() in out + "\n"
 
 
@@ -340,6 +350,8 @@ def test_command_pools_the_gaps_of_two_states(tmp_path, study):
     p = t[t["kind"] == "pooled"].iloc[0]
     assert p["value"] == pytest.approx((w * g.loc[["one", "two"], "value"]).sum() / w.sum(), rel=1e-5)
     assert "### pooled over states (one two)" in out
+    rc, _, err = study(*args, "--pool", "one")
+    assert rc == 2 and "two or more states" in err
     rc, _, err = study(*args, "--pool", "one", "four")
     assert rc == 2 and "four" in err and "states read: one, three, two" in err
 
