@@ -22,6 +22,11 @@ state of a long run), for the statistics of docs/lammps-crosscheck.md ("Dense st
 Usage:
   /usr/bin/python3 benchmarks/lammps_scene/banked_state.py BANK --out DIR [--t-run 0.05]
       [--realisation 0] [--codes lammps step skip] [--dump-every 25000] [--vm PATH]
+  /usr/bin/python3 benchmarks/lammps_scene/banked_state.py --from-data DATA --config CONFIG --out DIR ...
+
+With --from-data, step 1 is skipped: the data file (for example a run's initial.data, for the
+formation of order from a disordered start) is used as it is, with the scene of CONFIG (the
+config.json of the run it comes from).
 
 Runs one code after another (one core each). Use /usr/bin/python3 (numpy, scipy).
 """
@@ -92,6 +97,22 @@ def shared_state(vm: str, run: str, sc: common.Scene, t_resume: float, realisati
     return info
 
 
+def data_state(data: str, config: str, realisation: int, work: str) -> tuple[common.Scene, dict]:
+    """A data file given as it is (--from-data, e.g. the initial.data of a run at t = 0, for
+    the formation of order from disorder): copied as this realisation's data file, sphere id k
+    moved by 1e-9 m in realisation k; the run's config.json goes to work/bank/ for the scene and
+    for the analysis, as a bank's would."""
+    cfg = json.load(open(config))
+    os.makedirs(os.path.join(work, "bank"), exist_ok=True)
+    shutil.copy2(config, os.path.join(work, "bank", "config.json"))
+    out = os.path.join(work, f"state_r{realisation}.data")
+    if realisation > 0:
+        common.moved_data(data, out, realisation, PERTURBATION)
+    else:
+        shutil.copy2(data, out)
+    return scene_of(cfg), {"data": out, "from_data": os.path.abspath(data), "time": 0.0, "realisation": realisation}
+
+
 def run_code(code: str, vm: str, sc: common.Scene, data: str, nsteps: int, every: int, work: str) -> dict:
     """One code from the data file; returns its wall and CPU (user + system) times."""
     log = os.path.join(work, f"{code}.log")
@@ -133,7 +154,10 @@ def first_steps(vm: str, sc: common.Scene, data: str, n: int, work: str) -> dict
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("bank", help="banked run: .tar.xz of a run folder, or the folder")
+    ap.add_argument("bank", nargs="?", help="banked run: .tar.xz of a run folder, or the folder")
+    ap.add_argument("--from-data", metavar="DATA", help="instead of a bank: start every code from this LAMMPS data "
+                    "file as it is (with --config, the config.json of the run it comes from)")
+    ap.add_argument("--config", help="with --from-data: the config.json that gives the scene")
     ap.add_argument("--out", required=True, help="work folder (created)")
     ap.add_argument("--t-resume", type=float, default=0.1, help="continue the bank this long first [s] (default 0.1)")
     ap.add_argument("--t-run", type=float, default=0.05, help="simulated time of each code's run [s] (default 0.05)")
@@ -148,11 +172,16 @@ def main() -> None:
         raise ValueError(f"realisation = {a.realisation} must be >= 0")
     if not (a.t_run > 0 and a.t_resume > 0):
         raise ValueError(f"t-run = {a.t_run} and t-resume = {a.t_resume} must be > 0")
+    if (a.bank is None) == (a.from_data is None) or (a.from_data is None) != (a.config is None):
+        ap.error("give either BANK, or --from-data DATA with --config CONFIG")
     os.makedirs(a.out, exist_ok=True)
     vm, vm_desc = common.snapshot_vm(a.vm, a.out)
-    run = unpack(a.bank, a.out)
-    sc = scene_of(json.load(open(os.path.join(run, "config.json"))))
-    state = shared_state(vm, run, sc, a.t_resume, a.realisation, a.out)
+    if a.from_data:
+        sc, state = data_state(a.from_data, a.config, a.realisation, a.out)
+    else:
+        run = unpack(a.bank, a.out)
+        sc = scene_of(json.load(open(os.path.join(run, "config.json"))))
+        state = shared_state(vm, run, sc, a.t_resume, a.realisation, a.out)
     if a.first_steps > 0:
         res = {"state": state, "max_abs_dv_m_per_s": first_steps(vm, sc, state["data"], a.first_steps, a.out)}
         print(json.dumps(res["max_abs_dv_m_per_s"]))
@@ -161,7 +190,7 @@ def main() -> None:
             f.write("\n")
         return
     nsteps = round(a.t_run / sc.dt)
-    out = {"bank": a.bank, "state": state, "vibrated_mixture": vm_desc, "lammps": common.lammps_version(),
+    out = {"bank": a.bank or a.from_data, "state": state, "vibrated_mixture": vm_desc, "lammps": common.lammps_version(),
            "machine": common.machine(), "dt": sc.dt, "steps": nsteps, "dump_every": a.dump_every, "codes": {}}
     for code in a.codes:
         load = common.loadavg()

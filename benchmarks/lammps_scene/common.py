@@ -268,6 +268,28 @@ def dump_to_data(frame, scene: Scene, path: str, rho: float | None = None, z_shi
     return {"moved": int((moved > 0).sum()), "max_move": float(moved.max()), "step": step, "atoms": n}
 
 
+def moved_data(data: str, out: str, sphere: int | None, delta: float) -> str:
+    """A copy of a data file with x moved: of sphere id `sphere` by delta [m], or (sphere None)
+    of every sphere by one unit in the last place (np.nextafter towards +inf). Returns out."""
+    lines = open(data).read().split("\n")
+    start = next(i for i, s in enumerate(lines) if s.startswith("Atoms")) + 2
+    found = False
+    for i in range(start, len(lines)):
+        f = lines[i].split()
+        if not f:
+            break
+        if sphere is None or int(f[0]) == sphere:
+            x = float(f[4])
+            f[4] = repr(float(np.nextafter(x, np.inf)) if sphere is None else x + delta)
+            lines[i] = " ".join(f)
+            found = True
+    if not found:
+        raise ValueError(f"{data}: no sphere with id {sphere}")
+    with open(out, "w") as fh:
+        fh.write("\n".join(lines))
+    return out
+
+
 # ---------------------------------------------------------------------------------------------
 # Observables (one definition for both codes)
 

@@ -48,29 +48,6 @@ PAIRS = (("lammps", "lammps+d"), ("step", "step+d"), ("skip", "skip+d"),
          ("lammps", "step"), ("lammps", "skip"), ("step", "skip"))
 
 
-def perturbed_data(data: str, out: str, sphere: int | None, delta: float) -> str:
-    """A copy of the data file with x moved: of sphere id `sphere` by delta, or (sphere None) of
-    every sphere by one unit in the last place (np.nextafter towards +inf), the size of the
-    rounding that tells two codes' arithmetic apart."""
-    lines = open(data).read().split("\n")
-    start = next(i for i, s in enumerate(lines) if s.startswith("Atoms")) + 2
-    found = False
-    for i in range(start, len(lines)):
-        f = lines[i].split()
-        if not f:
-            break
-        if sphere is None or int(f[0]) == sphere:
-            x = float(f[4])
-            f[4] = repr(float(np.nextafter(x, np.inf)) if sphere is None else x + delta)
-            lines[i] = " ".join(f)
-            found = True
-    if not found:
-        raise ValueError(f"{data}: no sphere with id {sphere} (--sphere)")
-    with open(out, "w") as fh:
-        fh.write("\n".join(lines))
-    return out
-
-
 def run(name: str, data: str, sc: common.Scene, nsteps: int, every: int, vm: str, work: str) -> str:
     """One code from a data file; returns its dump."""
     code = name.split("+")[0]
@@ -171,7 +148,7 @@ def main() -> int:
     sc = scene_of(json.load(open(os.path.join(a.run, "bank", "config.json"))))
     os.makedirs(a.out, exist_ok=True)
     data = os.path.join(a.run, datas[0])
-    moved = perturbed_data(data, os.path.join(a.out, "moved.data"), a.sphere, a.delta)
+    moved = common.moved_data(data, os.path.join(a.out, "moved.data"), a.sphere, a.delta)
     nsteps = round(a.t_run / sc.dt)
     dumps = {}
     for name in ("lammps", "lammps+d", "step", "step+d", "skip", "skip+d"):
