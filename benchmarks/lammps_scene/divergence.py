@@ -24,7 +24,14 @@ x and y) and of |v_a - v_b|. granular's dumps hold 9 significant digits (about 1
 position and 5e-10 m/s in velocity is their floor); LAMMPS's are written at %.17g.
 
   /usr/bin/python3 benchmarks/lammps_scene/divergence.py RUN --out DIR [--t-run 0.1]
-      [--dump-every 1250] [--sphere K --delta D] [--vm PATH]
+      [--dump-every 1250] [--sphere K --delta D] [--vm PATH] [--starts N]
+
+With --starts N the same comparison starts from N states instead of RUN's data file: frames of
+RUN/lammps.dump (a LAMMPS run of the dense-state study, frames every 0.1 s), evenly spaced after
+its first, each written as a data file (its wall displacement taken out). Per start, the first
+times of each level go to DIR/starts.csv; DIR/starts_summary.csv has, per pair and level, their
+mean over the starts and its standard error, and the mean difference from LAMMPS vs LAMMPS+d of
+the same start with its standard error (zero when a pair parts as fast as a code from itself).
 
 Writes DIR/divergence.csv (t, pair, rms_dx, max_dx, rms_dv, max_dv), DIR/crossings.csv (per pair,
 the first time rms |v_a - v_b| reaches 1e-8, 1e-6 and 1e-4 m/s) and DIR/divergence.png.
@@ -125,6 +132,48 @@ def figure(t: pd.DataFrame, path: str, what: str) -> None:
     fig.savefig(path, dpi=120)
 
 
+def compare(data: str, moved: str, sc: common.Scene, nsteps: int, every: int, vm: str, work: str) -> pd.DataFrame:
+    """Every code from data and from moved; the distances of PAIRS per frame."""
+    dumps = {name: run(name, moved if name.endswith("+d") else data, sc, nsteps, every, vm, work)
+             for name in ("lammps", "lammps+d", "step", "step+d", "skip", "skip+d")}
+    return table(dumps, sc)
+
+
+def start_states(dump: str, sc: common.Scene, n: int, work: str) -> list[str]:
+    """n data files from frames of a LAMMPS run's dump, evenly spaced after its first frame: z
+    moved by -A (1 - cos Omega t), so that the wall that LAMMPS's wiggle had displaced sits at 0
+    again as a new run's wiggle starts; spins and histories zero, as in any data file."""
+    frames = list(common.read_dump(dump))[1:]
+    if len(frames) < n:
+        raise ValueError(f"{dump}: {len(frames)} frames after the first; --starts {n} needs as many")
+    picks = [frames[round(k * (len(frames) - 1) / max(n - 1, 1))] for k in range(n)]
+    out = []
+    for k, (step, c, box) in enumerate(picks):
+        t = step * sc.dt
+        path = os.path.join(work, f"start_{k:02d}.data")
+        common.dump_to_data((step, c, box), sc, path, z_shift=-sc.A * (1 - np.cos(sc.omega * t)), keep_wall_overlaps=True)
+        out.append(path)
+    return out
+
+
+def starts_summary(c: pd.DataFrame) -> pd.DataFrame:
+    """Per pair and level over the starts: the mean first time, its standard error, and the mean
+    and standard error of its difference from LAMMPS vs LAMMPS+d in the same start (the
+    reference: how fast a code parts from itself)."""
+    rows = []
+    ref = c[c["pair"] == "lammps vs lammps+d"].set_index("start")
+    for pair, g in c.groupby("pair", sort=False):
+        g = g.set_index("start")
+        for level in LEVELS:
+            col = f"t_rms_dv_{level:g}"
+            x, d = g[col].dropna(), (g[col] - ref[col]).dropna()
+            rows.append({"pair": pair, "level_m_per_s": level, "starts": len(x), "mean_s": x.mean(),
+                         "err_s": x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.nan,
+                         "minus_lammps_self_s": d.mean(),
+                         "minus_lammps_self_err_s": d.std(ddof=1) / np.sqrt(len(d)) if len(d) > 1 else np.nan})
+    return pd.DataFrame(rows)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run", help="a banked_state.py run folder (holds state_r<k>.data and bank/config.json)")
@@ -135,32 +184,57 @@ def main() -> int:
                     help="move this sphere alone, by --delta (default: every sphere by one ulp)")
     ap.add_argument("--delta", type=float, default=1e-15, help="with --sphere: its move along x [m] (default 1e-15)")
     ap.add_argument("--vm", default=common.DEFAULT_VM, help="vibrated_mixture binary")
+    ap.add_argument("--starts", type=int, default=0,
+                    help="N > 0: instead of RUN's data file, N start states from the frames of RUN/lammps.dump "
+                         "(a LAMMPS run of the dense-state study), each compared over --t-run")
     a = ap.parse_args()
     datas = sorted(f for f in os.listdir(a.run) if f.startswith("state_r") and f.endswith(".data")) \
         if os.path.isdir(a.run) else []
     if len(datas) != 1:
         print(f"divergence: {a.run} must hold one state_r<k>.data (found {len(datas)})", file=sys.stderr)
         return 2
-    if not (a.t_run > 0 and a.dump_every > 0 and a.delta != 0):
+    if not (a.t_run > 0 and a.dump_every > 0 and a.delta != 0 and a.starts >= 0):
         print(f"divergence: --t-run {a.t_run} and --dump-every {a.dump_every} must be > 0, --delta {a.delta} "
-              f"not 0", file=sys.stderr)
+              f"not 0, --starts {a.starts} >= 0", file=sys.stderr)
         return 2
+    if a.starts:
+        return many_starts(a)
     sc = scene_of(json.load(open(os.path.join(a.run, "bank", "config.json"))))
     os.makedirs(a.out, exist_ok=True)
     data = os.path.join(a.run, datas[0])
     moved = common.moved_data(data, os.path.join(a.out, "moved.data"), a.sphere, a.delta)
-    nsteps = round(a.t_run / sc.dt)
-    dumps = {}
-    for name in ("lammps", "lammps+d", "step", "step+d", "skip", "skip+d"):
-        dumps[name] = run(name, moved if name.endswith("+d") else data, sc, nsteps, a.dump_every, a.vm, a.out)
-        print(f"{name}: done", flush=True)
-    t = table(dumps, sc)
+    t = compare(data, moved, sc, round(a.t_run / sc.dt), a.dump_every, a.vm, a.out)
     t.to_csv(os.path.join(a.out, "divergence.csv"), index=False, float_format="%.6g")
     figure(t, os.path.join(a.out, "divergence.png"),
            "every sphere moved by one ulp in x" if a.sphere is None else f"sphere {a.sphere} moved by {a.delta:g} m")
     c = crossings(t)
     c.to_csv(os.path.join(a.out, "crossings.csv"), index=False, float_format="%.6g")
     print(c.to_string(index=False))
+    return 0
+
+
+def many_starts(a) -> int:
+    """--starts N: the comparison from N states of a LAMMPS run; starts.csv and starts_summary.csv."""
+    dump = os.path.join(a.run, "lammps.dump")
+    if not os.path.exists(dump):
+        print(f"divergence: --starts needs {dump} (a LAMMPS run of banked_state.py)", file=sys.stderr)
+        return 2
+    sc = scene_of(json.load(open(os.path.join(a.run, "bank", "config.json"))))
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    for k, data in enumerate(start_states(dump, sc, a.starts, a.out)):
+        work = os.path.join(a.out, f"start_{k:02d}")
+        moved = common.moved_data(data, os.path.join(a.out, f"start_{k:02d}_moved.data"), a.sphere, a.delta)
+        c = crossings(compare(data, moved, sc, round(a.t_run / sc.dt), a.dump_every, a.vm, work))
+        c.insert(0, "start", k)
+        rows.append(c)
+        print(f"start {k}: LAMMPS vs step {c.iloc[3, 2]:.4g} s, LAMMPS vs LAMMPS+d {c.iloc[0, 2]:.4g} s "
+              f"(rms dv 1e-6 m/s)", flush=True)
+    c = pd.concat(rows, ignore_index=True)
+    c.to_csv(os.path.join(a.out, "starts.csv"), index=False, float_format="%.6g")
+    summary = starts_summary(c)
+    summary.to_csv(os.path.join(a.out, "starts_summary.csv"), index=False, float_format="%.6g")
+    print(summary.to_string(index=False))
     return 0
 
 
