@@ -16,7 +16,8 @@ struct periodic {
 
   static constexpr bool is_periodic(int axis) { return (Mask >> axis) & 1u; }
 
-  void minimum_image(vec3& d) const {
+  // always inline: called per row entry in the skip engine's pair pass, where GCC kept it out of line
+  [[gnu::always_inline]] void minimum_image(vec3& d) const {
     if constexpr (is_periodic(0)) image_axis(d[0], length[0]);
     if constexpr (is_periodic(1)) image_axis(d[1], length[1]);
     if constexpr (is_periodic(2)) image_axis(d[2], length[2]);
