@@ -74,11 +74,17 @@ struct free_flight {
   }
 };
 
-/// A flight with its rounding bound over the window of one prediction
-/// (free_flight::rounding_bound(t_now, t_horizon, g)).
+/// A flight with what its pair predictions over one window [t_now, t_horizon] share: its
+/// rounding bound (free_flight::rounding_bound(t_now, t_horizon, g)), its position and its
+/// velocity at t_now (a sphere predicted against each of its partners computes them once).
 struct bounded_flight {
   const free_flight& flight;
   real bound;
+  vec3 position, velocity;
+
+  static bounded_flight over(const free_flight& f, real t_now, real t_horizon, const vec3& g) {
+    return {f, f.rounding_bound(t_now, t_horizon, g), f.position(t_now, g), f.velocity(t_now, g)};
+  }
 };
 
 /// The flight bounds of a wall motion (FlightBoundedMotion: the motion's own members), as the
@@ -184,23 +190,22 @@ std::int64_t first_pair_contact_step(const free_flight& a, const free_flight& b,
                                      real dt, real t_origin, std::int64_t n_now, std::int64_t n_horizon,
                                      const Boundary& boundary) {
   if (n_horizon <= n_now) return no_contact_step;
-  const real bound = a.rounding_bound(flight_step_time(t_origin, n_now, dt), flight_step_time(t_origin, n_horizon, dt), g);
-  return first_pair_contact_step(bounded_flight{a, bound}, b, sum_of_radii, g, dt, t_origin, n_now, n_horizon, boundary);
+  const auto bounded = bounded_flight::over(a, flight_step_time(t_origin, n_now, dt), flight_step_time(t_origin, n_horizon, dt), g);
+  return first_pair_contact_step(bounded, b, sum_of_radii, g, dt, t_origin, n_now, n_horizon, boundary);
 }
 
-/// The same, with a's rounding bound over [t_{n_now}, t_{n_horizon}] given (a sphere predicted
-/// against each of its partners at one step computes it once): the same answer.
+/// The same, with a's bound, position and velocity over [t_{n_now}, t_{n_horizon}] given
+/// (bounded_flight::over): the same answer.
 template <class Boundary>
 std::int64_t first_pair_contact_step(const bounded_flight& bounded, const free_flight& b, real sum_of_radii,
                                      const vec3& g, real dt, real t_origin, std::int64_t n_now,
                                      std::int64_t n_horizon, const Boundary& boundary) {
   if (n_horizon <= n_now) return no_contact_step;
-  const free_flight& a = bounded.flight;
   const real t_now = flight_step_time(t_origin, n_now, dt);
   const real t_end = flight_step_time(t_origin, n_horizon, dt);
-  vec3 d0 = a.position(t_now, g) - b.position(t_now, g);
+  vec3 d0 = bounded.position - b.position(t_now, g);
   boundary.minimum_image(d0);
-  const vec3 u = a.velocity(t_now, g) - b.velocity(t_now, g);
+  const vec3 u = bounded.velocity - b.velocity(t_now, g);
 
   real box = 0;
   for (int k = 0; k < 3; ++k)

@@ -350,9 +350,10 @@ private:
     return std::min(last, first_skin_exit_step(f, rows_.reference(i), 0.5 * rows_.skin(), s.s.gravity, s.s.dt,
                                                s.s.t0, s.n, last));
   }
-  /// Flight f of sphere i with its rounding bound up to step `last`, for its pair predictions.
+  /// Flight f of sphere i with its rounding bound up to step `last` and its position and
+  /// velocity now, for its pair predictions.
   static bounded_flight bounded(const state_type& s, const free_flight& f, std::int64_t last) {
-    return {f, f.rounding_bound(flight_step_time(s.s.t0, s.n, s.s.dt), flight_step_time(s.s.t0, last, s.s.dt), s.s.gravity)};
+    return bounded_flight::over(f, flight_step_time(s.s.t0, s.n, s.s.dt), flight_step_time(s.s.t0, last, s.s.dt), s.s.gravity);
   }
   std::int64_t pair_contact(const state_type& s, index_t i, const bounded_flight& f, index_t j, std::int64_t last) const {
     return first_pair_contact_step(f, ff_.flight(j), s.p.radius[i] + s.p.radius[j], s.s.gravity, s.s.dt, s.s.t0,
