@@ -165,6 +165,45 @@ inline bool contact_window(const vec3& d0, const vec3& u, real s, real& lo, real
 }
 } // namespace detail
 
+namespace detail {
+/// The envelope of a wall's positions as a bound on a flight's gap: the wall stays within
+/// z0 + envelope(motion), so the gap is at least side z(t) - (side z0 + R + the envelope's far
+/// side), a parabola in t, reduced by the largest margin of the window [t_now, t_horizon] (a
+/// bound of the margin of each of its steps).
+struct wall_envelope_bound {
+  const free_flight& f;
+  const vec3& g;
+  real dt, t_origin, side, level;
+
+  template <class Motion, std::size_t N>
+  wall_envelope_bound(const free_flight& flight, real radius, const flat_walls<Motion, N>& walls, std::size_t k,
+                      const vec3& gravity, real step, real origin, std::int64_t n_now, std::int64_t n_horizon)
+      : f(flight), g(gravity), dt(step), t_origin(origin), side(static_cast<real>(walls.side(k))) {
+    const real eps = std::numeric_limits<real>::epsilon();
+    const auto env = envelope(walls.motion);
+    const real z0 = walls.planes[k].z0;
+    const real t_a = flight_step_time(origin, n_now, step), t_b = flight_step_time(origin, n_horizon, step);
+    const real err_max = flight_relative_margin * radius +
+                         flight_rounding_ulps * eps *
+                             (std::abs(z0) + radius + f.rounding_bound(t_a, t_b, g) + std::abs(z0) +
+                              std::max(std::abs(env.lo), std::abs(env.hi)) +
+                              std::max(std::abs(t_a), std::abs(t_b)) * max_speed(walls.motion));
+    level = side * z0 + radius + (side > 0 ? env.hi : -env.lo) + err_max;
+  }
+
+  /// From step n (at most `left` steps before the horizon) on: how many steps the envelope
+  /// clears before the one to evaluate (0 when the flight is within the envelope's reach; the
+  /// last clear step is evaluated, against rounding), or -1 when it clears them all.
+  std::int64_t clear_steps(std::int64_t n, std::int64_t left) const {
+    const real s = flight_step_time(t_origin, n, dt) - f.t0;
+    const real c = side * (f.x0[2] + s * f.v0[2] + 0.5 * s * s * g[2]) - level;
+    if (!(c > 0)) return 0;
+    const std::int64_t j = detail::clear_steps(first_crossing_time(c, side * (f.v0[2] + s * g[2]), 0.5 * side * g[2]), dt, left);
+    return j < 0 ? -1 : j - 1;
+  }
+};
+} // namespace detail
+
 /// First step n in (n_now, n_horizon] at which two free flights a and b might overlap,
 /// |d(t_n)| < sum_of_radii with d = x_a - x_b (minimum image), or no_contact_step.
 ///
@@ -261,11 +300,15 @@ std::int64_t first_pair_contact_step(const bounded_flight& bounded, const free_f
 /// vanish before tau* = (g1 + sqrt(g1^2 + 2 M g0)) / M (detail::worst_case_time), so the
 /// steps before t_n + tau* are skipped and the gap is evaluated at the next one. The gap is
 /// reduced by a margin 1e-9 R + 32 eps (magnitudes of z, z_w, t |v|) before each bound; the
-/// answer is early only at a step where the gap is positive but below that margin. Before the
-/// search, the steps before the flight reaches the envelope of the wall's positions (exact
-/// parabola against the margin of the whole window) are skipped. Each
-/// round advances at least one step; grazing flights (the gap nearly touches zero and
-/// recovers) take more rounds, far fewer than the steps they skip.
+/// answer is early only at a step where the gap is positive but below that margin. At the
+/// start of every round, a flight beyond the envelope of the wall's positions skips the steps
+/// before it reaches it (exact parabola against the margin of the whole window, which is at
+/// least the margin of each step), without evaluating the wall's motion: a flight that rises
+/// out of the envelope after a bounce is not followed with the wall's worst-case acceleration.
+/// Every step skipped is one where the gap less its margin is positive, so the answer is the
+/// first step where it is not, whichever steps the rounds visit. Each round advances at
+/// least one step; grazing flights (the gap nearly touches zero and recovers) take more
+/// rounds, far fewer than the steps they skip.
 template <FlightBoundedMotion Motion, std::size_t N>
 std::int64_t first_wall_contact_step(const free_flight& f, real radius, const flat_walls<Motion, N>& walls,
                                      std::size_t k, const vec3& g, real dt, real t_origin, std::int64_t n_now,
@@ -276,29 +319,12 @@ std::int64_t first_wall_contact_step(const free_flight& f, real radius, const fl
   const real M = (std::abs(g[2]) + max_acceleration(walls.motion)) * (1 + 1e-12);
   const real wall_speed = max_speed(walls.motion);
   const real z_scale = std::abs(walls.planes[k].z0) + radius;
-
-  // The envelope first: the wall stays within z0 + envelope(motion), so the gap is at least
-  // side z(t) - (side z0 + R + the envelope's far side), a parabola in t; the steps before it
-  // reaches the largest margin of the window are clear (one step earlier, against rounding).
+  const detail::wall_envelope_bound envelope{f, radius, walls, k, g, dt, t_origin, n_now, n_horizon};
   std::int64_t n = n_now;
-  {
-    const auto env = envelope(walls.motion);
-    const real t_a = flight_step_time(t_origin, n_now, dt), t_b = flight_step_time(t_origin, n_horizon, dt);
-    const real err_max = flight_relative_margin * radius +
-                         flight_rounding_ulps * eps *
-                             (z_scale + f.rounding_bound(t_a, t_b, g) + std::abs(walls.planes[k].z0) +
-                              std::max(std::abs(env.lo), std::abs(env.hi)) + std::max(std::abs(t_a), std::abs(t_b)) * wall_speed);
-    const real level = side * walls.planes[k].z0 + radius + (side > 0 ? env.hi : -env.lo) + err_max;
-    const real s = t_a - f.t0;
-    const real c = side * (f.x0[2] + s * f.v0[2] + 0.5 * s * s * g[2]) - level;
-    if (c > 0) {
-      const std::int64_t j = detail::clear_steps(detail::first_crossing_time(c, side * (f.v0[2] + s * g[2]), 0.5 * side * g[2]), dt,
-                                                 n_horizon - n_now);
-      if (j < 0) return no_contact_step;
-      n = n_now + j - 1;
-    }
-  }
   while (true) {
+    const std::int64_t skip = envelope.clear_steps(n, n_horizon - n);
+    if (skip < 0) return no_contact_step;
+    n += skip;
     const real t = flight_step_time(t_origin, n, dt);
     const real s = t - f.t0;
     const real z = f.x0[2] + s * f.v0[2] + 0.5 * s * s * g[2];
