@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <granular/core/types.hpp>
@@ -52,14 +53,18 @@ static_assert(sizeof(wake_event_record) == sizeof(wake_event) && offsetof(wake_e
                   offsetof(wake_event_record, sleep_count) == offsetof(wake_event, sleep_count),
               "wake_event_record must have wake_event's layout (the checkpoint format)");
 
-/// An awake sphere's clearance from its sleeping partners (skip_engine::pair_pass):
-/// none of them can touch it while |x - position| + speed tau + |g| tau^2 / 2 < gap, tau the
-/// time since `step`. Not part of a checkpoint: it only saves checks that cannot find a contact.
+/// An awake sphere's clearance from its sleeping partners (skip_engine::pair_pass): with
+/// L = |x - position| + speed tau + |g| tau^2 / 2, tau the time since `step`, none of them can
+/// touch it while L < gap, and none but the nearest while L < rest (the nearest is kept apart:
+/// its gap is often far smaller, and when only it runs out it is checked alone). A dropped
+/// clearance has gaps of -infinity (no L is below them). Not part of a checkpoint: it only
+/// saves checks that cannot find a contact.
 struct free_flight_clearance {
   vec3 position = vec3::Zero();
-  real gap = 0, speed = 0;
+  real gap = -std::numeric_limits<real>::infinity(), rest = -std::numeric_limits<real>::infinity(), speed = 0;
   std::int64_t step = 0;
-  bool valid = false;
+
+  void drop() { gap = rest = -std::numeric_limits<real>::infinity(); }
 };
 
 /// What the schedule counts (summary.json's free_flight block).

@@ -176,7 +176,9 @@ public:
   /// Whether sphere i is asleep on its flight (false before the first run).
   bool sleeping(std::size_t i) const { return ff_.size() > i && !ff_.awake(i); }
   std::size_t spheres() const { return ff_.size(); }
-  std::size_t memory_bytes() const { return rows_.memory_bytes() + awake_.memory_bytes() + slot_.capacity() * sizeof(index_t); }
+  std::size_t memory_bytes() const {
+    return rows_.memory_bytes() + awake_.memory_bytes() + (slot_.capacity() + nearest_.capacity()) * sizeof(index_t);
+  }
 
 private:
   using block_type = awake_block<typename state_type::particles_type>;
@@ -185,6 +187,7 @@ private:
   /// of awake partners (their fields are read at the start of each run()).
   void reset_scratch(std::size_t n) {
     awake_.assign(n);
+    nearest_.assign(n, no_sphere);
     slot_.assign(n, asleep);
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) slot_[awake[a]] = static_cast<index_t>(a);
@@ -232,13 +235,13 @@ private:
     for (const auto& e : rows_.row(i))
       if (awake_slot(e.partner) != asleep) ++awake_.scratch[awake_slot(e.partner)].awake_partners;
     awake_.scratch[a].awake_partners = count_awake_partners(i);
-    awake_.scratch[a].clearance.valid = false;
+    awake_.scratch[a].clearance.drop();
   }
   /// The slot of sphere i in the block, or `asleep`.
   index_t awake_slot(index_t i) const { return slot_[i]; }
   /// Drops the clearance of sphere j if it is awake (a new sleeping partner near it).
   void drop_clearance(index_t j) {
-    if (awake_slot(j) != asleep) awake_.scratch[awake_slot(j)].clearance.valid = false;
+    if (awake_slot(j) != asleep) awake_.scratch[awake_slot(j)].clearance.drop();
   }
 
   /// Sleeper i is about to leave its skin: its row is refreshed at its flight's position now
@@ -327,7 +330,7 @@ private:
         return false;
       }
       s.boundary.wrap(x);
-      awake_.scratch[a].clearance.valid = false;
+      awake_.scratch[a].clearance.drop();
       add_to_partners(i, -1); // i leaves its old partners' counts
       rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { drop_clearance(j); });
       awake_.reference[a] = x;
@@ -385,7 +388,9 @@ private:
   /// check of all of them, the smallest gap c and the largest speed V among them, and its own
   /// position x_c; a sleeper moves at most V tau + |g| tau^2 / 2 in the time tau since (its
   /// flight is a parabola), so while |x_i - x_c| + V tau + |g| tau^2 / 2 < c none can touch.
-  /// The clearance is dropped when the row changes or a partner falls asleep on a new flight.
+  /// The nearest sleeper has a bound of its own in the clearance: when only that one runs out,
+  /// the nearest alone is checked (nearest_apart). The clearance is dropped when the row
+  /// changes or a partner falls asleep on a new flight.
   /// Skipping a pair that cannot touch changes nothing: the results are those of checking it.
   [[gnu::noinline]] void pair_pass(state_type& s) {
     const std::int64_t n = s.n;
@@ -395,10 +400,11 @@ private:
     for (std::size_t a = 0; a < awake.size(); ++a) {
       const index_t i = awake[a];
       awake_.turn[a] = turn_of(n);
-      auto& cl = awake_.scratch[a].clearance;
-      if (cl.valid && s.s.free_flight_clearances) {
+      const auto& cl = awake_.scratch[a].clearance;
+      if (s.s.free_flight_clearances) {
         const real tau = static_cast<real>(n - cl.step) * s.s.dt;
-        if ((awake_.p.position[a] - cl.position).norm() + cl.speed * tau + 0.5 * G * tau * tau < cl.gap) {
+        const real dx = (awake_.p.position[a] - cl.position).norm(), L = dx + cl.speed * tau + 0.5 * G * tau * tau;
+        if (L < cl.gap || (L < cl.rest && nearest_apart(s, a, dx, L))) {
           check_awake_partners(s, a, i, tally);
           continue;
         }
@@ -407,6 +413,31 @@ private:
     }
     slots_[0].pairs = tally;
     s.timer.lap(s.profile.pairs);
+  }
+
+  /// The clearance of awake slot a holds but for its nearest sleeping partner (L = dx + V tau
+  /// + |g| tau^2 / 2, dx = |x - x_c|): the nearest is checked alone, at its flight's position;
+  /// false when it touches (then every partner is checked, in the order of the row). Else its
+  /// bound is taken anew on the clearance's base (its gap is the smaller of it and the rest's):
+  /// from here the sphere moves at most
+  /// |x' - x_c| + dx, and the nearest, whose speed is at most V + |g| tau now, at most
+  /// (V tau' + |g| tau'^2 / 2) - (V tau + |g| tau^2 / 2), so its gap g shrinks by at most
+  /// L' - L + 2 dx: it cannot touch while L' < g + L - 2 dx. A nearest that woke is checked as
+  /// an awake partner (a new flight of it drops the clearance).
+  [[gnu::noinline]] bool nearest_apart(const state_type& s, std::size_t a, real dx, real L) {
+    auto& cl = awake_.scratch[a].clearance;
+    const index_t j = nearest_[a];
+    if (j == no_sphere || slot_[j] != asleep) {
+      cl.gap = cl.rest;
+      return true;
+    }
+    const vec3& x = awake_.p.position[a];
+    vec3 d = x - ff_.flight(j).position(s.time(), s.s.gravity);
+    s.boundary.minimum_image(d);
+    const real r2 = d.squaredNorm(), ri = awake_.p.radius[a], rs = ri + s.p.radius[j];
+    if (r2 < rs * rs) return false;
+    cl.gap = std::min(cl.rest, (std::sqrt(r2) - rs - 1e-9 * ri) + L - 2 * dx); // the margin of check_all_partners
+    return true;
   }
 
   /// Awake sphere i's turn while its clearance holds: its awake partners whose turn is still to
@@ -450,7 +481,9 @@ private:
     const vec3& g = s.s.gravity;
     const vec3 xi = awake_.p.position[a];
     const real ri = awake_.p.radius[a];
-    real gap = std::numeric_limits<real>::infinity(), speed2 = 0;
+    // the smallest gap (gap1, the nearest's), the smallest of the others (gap), the largest speed
+    real gap = std::numeric_limits<real>::infinity(), gap1 = gap, speed2 = 0;
+    index_t near = no_sphere;
     for (const auto& [k, j] : rows_.row(i)) {
       const index_t b = slot_[j];
       const bool sleeper = b == asleep;
@@ -467,13 +500,21 @@ private:
       } else {
         if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
         if (sleeper) {
-          gap = std::min(gap, std::sqrt(r2) - rs);
+          const real gj = std::sqrt(r2) - rs;
+          if (gj < gap1) { // a new nearest: the one before joins the others
+            gap = gap1;
+            gap1 = gj;
+            near = j;
+          } else {
+            gap = std::min(gap, gj);
+          }
           speed2 = std::max(speed2, ff_.flight(j).velocity(t, g).squaredNorm());
         }
       }
     }
     // margin: 1e-9 of the contact distance against rounding
-    awake_.scratch[a].clearance = {xi, gap - 1e-9 * ri, std::sqrt(speed2), n, gap > 0};
+    awake_.scratch[a].clearance = {xi, gap1 - 1e-9 * ri, gap - 1e-9 * ri, std::sqrt(speed2), n};
+    nearest_[a] = near;
   }
 
   /// An awake sphere and its slot in the block.
@@ -546,7 +587,7 @@ private:
     }
     for (const auto& e : rows_.row(i))
       if (const index_t b = awake_slot(e.partner); b != asleep) {
-        awake_.scratch[b].clearance.valid = false; // a new flight near it
+        awake_.scratch[b].clearance.drop(); // a new flight near it
         --awake_.scratch[b].awake_partners;
       }
     return true;
@@ -559,6 +600,7 @@ private:
     const index_t last = ff_.awake_list().back();
     slot_[last] = static_cast<index_t>(i.slot);
     slot_[i.sphere] = asleep;
+    nearest_[i.slot] = nearest_[awake_.size() - 1];
     awake_.remove(i.slot);
   }
 
@@ -648,6 +690,10 @@ private:
   /// cache). An awake partner's turn is then read in the block.
   static constexpr index_t asleep = std::numeric_limits<index_t>::max();
   std::vector<index_t> slot_;
+  /// nearest_[a]: the nearest sleeping partner of slot a at its last check of all of them
+  /// (free_flight_clearance::rest covers the others), or no_sphere.
+  static constexpr index_t no_sphere = std::numeric_limits<index_t>::max();
+  std::vector<index_t> nearest_;
   /// A turn is a step's low 32 bits (an awake sphere's last turn is this step, the last one,
   /// or not_had_turn, so the bits tell them apart).
   static std::uint32_t turn_of(std::int64_t n) { return static_cast<std::uint32_t>(n); }
