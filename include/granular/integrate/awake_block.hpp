@@ -11,6 +11,7 @@
 // it afresh at the start of the next (a change written to particles() in between counts).
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -24,10 +25,13 @@ class awake_block {
 public:
   static constexpr bool has_rotation = Particles::has_rotation;
   /// What the pair pass reads of an awake sphere, in one cache line: its clearance from its
-  /// sleeping partners and the count of its awake partners.
+  /// sleeping partners, the count of its awake partners, and the nearest sleeping partner at
+  /// the clearance's last check of all of them (clearance.rest covers the others), or none.
   struct alignas(64) pair_scratch {
+    static constexpr index_t none = std::numeric_limits<index_t>::max();
     free_flight_clearance clearance;
     std::int32_t awake_partners = 0;
+    index_t nearest = none;
   };
   static_assert(sizeof(pair_scratch) == 64);
 

@@ -176,9 +176,7 @@ public:
   /// Whether sphere i is asleep on its flight (false before the first run).
   bool sleeping(std::size_t i) const { return ff_.size() > i && !ff_.awake(i); }
   std::size_t spheres() const { return ff_.size(); }
-  std::size_t memory_bytes() const {
-    return rows_.memory_bytes() + awake_.memory_bytes() + (slot_.capacity() + nearest_.capacity()) * sizeof(index_t);
-  }
+  std::size_t memory_bytes() const { return rows_.memory_bytes() + awake_.memory_bytes() + slot_.capacity() * sizeof(index_t); }
 
 private:
   using block_type = awake_block<typename state_type::particles_type>;
@@ -187,7 +185,6 @@ private:
   /// of awake partners (their fields are read at the start of each run()).
   void reset_scratch(std::size_t n) {
     awake_.assign(n);
-    nearest_.assign(n, no_sphere);
     slot_.assign(n, asleep);
     const auto& awake = ff_.awake_list();
     for (std::size_t a = 0; a < awake.size(); ++a) slot_[awake[a]] = static_cast<index_t>(a);
@@ -426,7 +423,7 @@ private:
   /// an awake partner (a new flight of it drops the clearance).
   [[gnu::noinline]] bool nearest_apart(const state_type& s, std::size_t a, real dx, real L) {
     auto& cl = awake_.scratch[a].clearance;
-    const index_t j = nearest_[a];
+    const index_t j = awake_.scratch[a].nearest;
     if (j == no_sphere || slot_[j] != asleep) {
       cl.gap = cl.rest;
       return true;
@@ -514,7 +511,7 @@ private:
     }
     // margin: 1e-9 of the contact distance against rounding
     awake_.scratch[a].clearance = {xi, gap1 - 1e-9 * ri, gap - 1e-9 * ri, std::sqrt(speed2), n};
-    nearest_[a] = near;
+    awake_.scratch[a].nearest = near;
   }
 
   /// An awake sphere and its slot in the block.
@@ -600,7 +597,6 @@ private:
     const index_t last = ff_.awake_list().back();
     slot_[last] = static_cast<index_t>(i.slot);
     slot_[i.sphere] = asleep;
-    nearest_[i.slot] = nearest_[awake_.size() - 1];
     awake_.remove(i.slot);
   }
 
@@ -690,10 +686,8 @@ private:
   /// cache). An awake partner's turn is then read in the block.
   static constexpr index_t asleep = std::numeric_limits<index_t>::max();
   std::vector<index_t> slot_;
-  /// nearest_[a]: the nearest sleeping partner of slot a at its last check of all of them
-  /// (free_flight_clearance::rest covers the others), or no_sphere.
-  static constexpr index_t no_sphere = std::numeric_limits<index_t>::max();
-  std::vector<index_t> nearest_;
+  /// No nearest sleeping partner (awake_block::pair_scratch::nearest).
+  static constexpr index_t no_sphere = block_type::pair_scratch::none;
   /// A turn is a step's low 32 bits (an awake sphere's last turn is this step, the last one,
   /// or not_had_turn, so the bits tell them apart).
   static std::uint32_t turn_of(std::int64_t n) { return static_cast<std::uint32_t>(n); }
