@@ -121,10 +121,8 @@ def run_code(code: str, vm: str, sc: common.Scene, data: str, nsteps: int, every
         tv = common.run_lmp(common.lmp_cmd(sc, data, nsteps, log, dump=os.path.join(work, "lammps.dump"), dfirst=every,
                                            devery=every, thermo=max(every, 10000)), log, timed=True)
     else:
-        tv = common.run_vm(vm, ["--init-from", data, "--out", os.path.join(work, f"granular_{code}"), "--overwrite",
-                                "--t-end", repr(nsteps * sc.dt), "--t-sample", "0", "--sample-every", str(every),
-                                "--dump-every", str(every), "--checkpoint-every", str(10 * nsteps), "--free-flight",
-                                code, "--threads", "1"] + sc.vm_args(), log, timed=True)
+        tv = common.run_vm(vm, common.vm_from_data_args(sc, data, os.path.join(work, f"granular_{code}"), nsteps, every,
+                                                        code), log, timed=True)
     wall, sim = time.monotonic() - t0, nsteps * sc.dt
     cpu = tv.get("user_s", float("nan")) + tv.get("sys_s", 0.0)
     return {"wall_s": wall, "cpu_s": cpu, "simulated_s": sim, "wall_s_per_simulated_s": wall / sim,
@@ -144,9 +142,7 @@ def first_steps(vm: str, sc: common.Scene, data: str, n: int, work: str) -> dict
     out = {}
     for engine in ("step", "skip"):
         d = os.path.join(sub, engine)
-        common.run_vm(vm, ["--init-from", data, "--out", d, "--overwrite", "--t-end", repr(n * sc.dt), "--t-sample", "0",
-                           "--sample-every", "1", "--dump-every", "1", "--checkpoint-every", str(10 * n), "--free-flight",
-                           engine] + sc.vm_args(), os.path.join(sub, f"{engine}.log"))
+        common.run_vm(vm, common.vm_from_data_args(sc, data, d, n, 1, engine), os.path.join(sub, f"{engine}.log"))
         got = {st: c for st, c, _ in common.read_dump(os.path.join(d, "dump.lammpstrj")) if st in want}
         out[engine] = {str(st): max(float(abs(got[st][k] - ref[st][k]).max()) for k in ("vx", "vy", "vz")) for st in want}
     return out

@@ -143,6 +143,14 @@ def run_vm(vm: str, args: list[str], log: str, timed: bool = False) -> dict:
     return parse_time_v(open(log).read()) if timed else {}
 
 
+def vm_from_data_args(scene: Scene, data: str, out: str, nsteps: int, every: int, engine: str) -> list[str]:
+    """vibrated_mixture's options for nsteps from a data file on one thread with an engine
+    (step or skip), sampling and dumping every `every` steps from the start into out."""
+    return (["--init-from", data, "--out", out, "--overwrite", "--t-end", repr(nsteps * scene.dt), "--t-sample", "0",
+             "--sample-every", str(every), "--dump-every", str(every), "--checkpoint-every", str(10 * nsteps),
+             "--free-flight", engine, "--threads", "1"] + scene.vm_args())
+
+
 def lmp_cmd(scene: Scene, data: str, nsteps: int, log: str, nstyle: str = "bin", dump: str | None = None,
             dfirst: int = 0, devery: int = 1000, thermo: int = 10000) -> list[str]:
     if dump is None:  # no frame is ever due

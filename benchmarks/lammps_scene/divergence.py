@@ -66,10 +66,7 @@ def run(name: str, data: str, sc: common.Scene, nsteps: int, every: int, vm: str
         common.run_lmp(common.lmp_cmd(sc, data, nsteps, log, dump=dump, dfirst=every, devery=every, thermo=nsteps)
                        + ["-var", "dumpfloat", "%.17g"], log)
         return dump
-    common.run_vm(vm, ["--init-from", data, "--out", folder, "--overwrite", "--t-end", repr(nsteps * sc.dt),
-                       "--t-sample", "0", "--sample-every", str(every), "--dump-every", str(every),
-                       "--checkpoint-every", str(10 * nsteps), "--free-flight", code, "--threads", "1"]
-                  + sc.vm_args(), log)
+    common.run_vm(vm, common.vm_from_data_args(sc, data, folder, nsteps, every, code), log)
     return os.path.join(folder, "dump.lammpstrj")
 
 
@@ -228,7 +225,8 @@ def many_starts(a) -> int:
         c = crossings(compare(data, moved, sc, round(a.t_run / sc.dt), a.dump_every, a.vm, work))
         c.insert(0, "start", k)
         rows.append(c)
-        print(f"start {k}: LAMMPS vs step {c.iloc[3, 2]:.4g} s, LAMMPS vs LAMMPS+d {c.iloc[0, 2]:.4g} s "
+        at = c.set_index("pair")["t_rms_dv_1e-06"]
+        print(f"start {k}: LAMMPS vs step {at['lammps vs step']:.4g} s, LAMMPS vs LAMMPS+d {at['lammps vs lammps+d']:.4g} s "
               f"(rms dv 1e-6 m/s)", flush=True)
     c = pd.concat(rows, ignore_index=True)
     c.to_csv(os.path.join(a.out, "starts.csv"), index=False, float_format="%.6g")
