@@ -552,8 +552,10 @@ def run_table(run, settle, block, until, log):
 def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, phase_align=True, log=None,
             pool=None):
     """(frames, runs table, summary) of every run under root (module docstring)."""
+    runs = find_runs(root, codes, unfinished)
+    check_pool(pool, {r["state"] for r in runs})  # before the frames are read: a mistyped state fails at once
     frames, rows = [], []
-    for run in find_runs(root, codes, unfinished):
+    for run in runs:
         run["omega"] = run["omega"] if phase_align else None
         table = run_table(run, settle, block, until, log)
         if table is None:
@@ -573,14 +575,20 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
     runs_table = pd.DataFrame(rows)
     codes_found = code_rows(runs_table)
     gaps = gap_rows(codes_found)
-    if pool is not None and len(set(pool)) < 2:
-        raise ValueError(f"--pool {' '.join(pool)}: pooling needs two or more states")
-    missing = sorted(set(pool or ()) - set(runs_table["state"]))
-    if missing:
-        raise ValueError(f"--pool: no run of state {', '.join(missing)} (states read: "
-                         f"{', '.join(sorted(set(runs_table['state'])))})")
+    check_pool(pool, set(runs_table["state"]))  # a state whose runs were all too short is not read
     summary = pd.DataFrame(codes_found + gaps + pooled_gap_rows(gaps, pool))
     return pd.concat(frames, ignore_index=True), runs_table, in_table_order(summary)
+
+
+def check_pool(pool, states):
+    """Refuses --pool of fewer than two states, or of a state with no run among states."""
+    if pool is None:
+        return
+    if len(set(pool)) < 2:
+        raise ValueError(f"--pool {' '.join(pool)}: pooling needs two or more states")
+    missing = sorted(set(pool) - states)
+    if missing:
+        raise ValueError(f"--pool: no run of state {', '.join(missing)} (states read: {', '.join(sorted(states))})")
 
 
 def in_table_order(summary):
