@@ -198,7 +198,7 @@ public:
   const std::vector<history_type>& pair_histories() const {
     if constexpr (can_skip_free_flight)
       if (on_skip_engine()) return skip_pairs().histories();
-    return step_.list().histories();
+    return st_.contacts.histories();
   }
   const auto& wall_histories() const { return st_.wall_contacts.histories(); }
 
@@ -237,7 +237,7 @@ public:
     a.put(std::uint64_t{st_.p.size()});
     a.put(st_.n);
     st_.p.for_each_field([&](const auto& field) { a.put(field); });
-    step_.save(a);
+    step_.save(st_, a);
     st_.wall_contacts.save(a);
     // One byte of flags: 1 = the skip engine's state follows, 2 = the ids follow (a file
     // written before renumbering existed has 0 or 1 here and loads as unrenumbered).
@@ -247,7 +247,7 @@ public:
       a.put(std::uint64_t{st_.renumberings});
     }
     if constexpr (can_skip_free_flight)
-      if (st_.s.skip_free_flight) skip_.save(a);
+      if (st_.s.skip_free_flight) skip_.save(st_, a);
   }
 
   /// Read a state written by save() (same scene type and particle count), by either engine: a
@@ -262,7 +262,7 @@ public:
                               std::to_string(st_.p.size()));
     a.get(st_.n);
     st_.p.for_each_field([&](auto& field) { a.get(field); });
-    step_.load(a);
+    step_.load(st_, a);
     st_.wall_contacts.load(a);
     std::uint8_t flags = 0;
     a.get(flags);
@@ -273,7 +273,7 @@ public:
       // it does for a new scene. On the step engine the skip state is not kept.
       skip_.clear();
       if (flags & 1) {
-        skip_.load(a);
+        skip_.load(st_, a);
         if (!st_.s.skip_free_flight) skip_.hand_over(st_, step_.list());
       }
     } else if (flags & 1) {
@@ -283,7 +283,7 @@ public:
 
   /// Bytes held by the simulation's own arrays (particles, lists, histories, grids).
   std::size_t memory_bytes() const {
-    std::size_t b = st_.p.memory_bytes() + step_.memory_bytes() + st_.wall_contacts.memory_bytes();
+    std::size_t b = st_.p.memory_bytes() + st_.contacts.memory_bytes() + step_.memory_bytes() + st_.wall_contacts.memory_bytes();
     if constexpr (can_skip_free_flight) b += skip_.memory_bytes();
     return b;
   }
@@ -298,7 +298,7 @@ private:
   /// The skip engine's pairs, copied once per state.
   const auto& skip_pairs() const {
     if (!skip_pairs_.current())
-      skip_pairs_.assign(st_.p.size(), [&](auto&& f) { skip_.for_each_pair(f); });
+      skip_pairs_.assign(st_.p.size(), [&](auto&& f) { skip_.for_each_pair(st_, f); });
     return skip_pairs_;
   }
 

@@ -1,10 +1,10 @@
 #pragma once
 // The state of a simulation, apart from the engine that steps it: the particles, the parameter
 // tables, walls, boundary, settings, the scene's extra forces (body and pair), the clock, the
-// wall contacts, the ids of the slots, and
-// what the last step found (contacts, fault, profile). Both stepping engines
-// (integrate/step_engine.hpp, integrate/skip_engine.hpp) advance it; each keeps its own
-// working members, and its pair contacts, apart. The phases that both engines share on it live
+// pair contacts (one store for both engines, contact/pair_contact_store.hpp) and the wall contacts,
+// the ids of the slots, and what the last step found (contacts, fault, profile). Both stepping
+// engines (integrate/step_engine.hpp, integrate/skip_engine.hpp) advance it; each keeps its own
+// working members (the step engine's list, the skip engine's rows and schedule) apart. The phases that both engines share on it live
 // here: the force reset, the finite check, wrapping, and the verdict of a step.
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include <granular/contact/pair_contact_store.hpp>
 #include <granular/contact/pair_pass.hpp>
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/body_forces.hpp>
@@ -68,8 +69,7 @@ struct simulation_state {
   using view_type = particle_view<law::has_friction>;
   using integrator = typename Scene::integrator;
   using history_type = typename law::history_type;
-  /// The neighbour list with the pair contacts of the step engine (the skip engine starts from
-  /// it and hands its contacts back to it).
+  /// The neighbour list of the step engine (the skip engine starts from it and hands back to it).
   using list_type = neighbor_list<typename Scene::search, history_type>;
   static constexpr bool has_friction = law::has_friction;
   static constexpr std::size_t wall_count = walls_type::count;
@@ -86,6 +86,7 @@ struct simulation_state {
   boundary_type boundary;
   run_settings s;
   wall_settings wall_s;
+  pair_contact_store<history_type> contacts;    ///< the pair contacts (histories, touch flags) of either engine
   wall_pass<law, walls_type> wall_contacts; ///< the wall pass with its contacts (histories, touch flags)
   [[no_unique_address]] forces_type forces; ///< the scene's extra forces, with their parameters
   [[no_unique_address]] pair_forces_type pair_forces; ///< the scene's pair forces, with their parameters

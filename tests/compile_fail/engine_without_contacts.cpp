@@ -16,9 +16,9 @@ using state = granular::simulation_state<my_scene>;
 struct forgetful_engine {
   void run(state& s, std::int64_t steps) { s.n += steps; }
   template <class Archive>
-  void save(Archive&) const {}
+  void save(const state&, Archive&) const {}
   template <class Archive>
-  void load(Archive&) {}
+  void load(state&, Archive&) {}
   std::size_t memory_bytes() const { return 0; }
 };
 

@@ -186,14 +186,15 @@ TEST_CASE("local rows: a bed expanding far past its first bounding box keeps its
   const real skin = 2e-4;
   auto p = scatter(b, vec3::Constant(1e-2), 1200, 3e-4, 6e-4, 8, 17);
   local_verlet_rows<vec3> rows;
-  rows.build(p, b, skin);
+  pair_contact_store<vec3> contacts;
+  rows.build(p, b, skin, contacts);
   const std::size_t built = rows.memory_bytes();
   const vec3 centre = vec3::Constant(5e-3);
   const std::vector<vec3> start(p.position.begin(), p.position.end());
   for (int round = 1; round <= 40; ++round)
     for (std::size_t i = 1; i < p.size(); i += 2) {
       p.position[i] = centre + (1 + 5 * round / 40.0) * (start[i] - centre);
-      rows.refresh(p, b, static_cast<index_t>(i), p.position[i], [](index_t, index_t) {});
+      rows.refresh(p, b, static_cast<index_t>(i), p.position[i], contacts, [](index_t, index_t) {});
     }
   pair_set got;
   for (std::size_t i = 0; i < p.size(); ++i)

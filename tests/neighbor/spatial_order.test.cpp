@@ -121,24 +121,26 @@ TEST_CASE("a renumbered list keeps its pairs sorted and reverses the history of 
   p.add(vec3(0.95e-3, 1.6e-3, 0), vec3::Zero(), 1e-3, 1000.0);
   open_boundary box;
   neighbor_list<verlet_list, vec3> list(verlet_list(2e-4));
-  list.rebuild(team<false>{}, p, box);
+  pair_contact_store<vec3> c;
+  list.rebuild(team<false>{}, p, box, c);
   REQUIRE(list.pairs().pairs() == 3);
+  REQUIRE(c.size() == 3);
   for (index_t k = 0; k < 3; ++k) {
-    list.history(k) = vec3(1.0 + k, 2.0, 3.0);
-    list.mark_touching(k);
+    c.history(k) = vec3(1.0 + k, 2.0, 3.0);
+    c.mark_touching(k);
   }
   // old pairs (0,1) (0,2) (1,2); new slot of old i: 2 - i
-  list.renumber({2, 1, 0});
+  list.renumber({2, 1, 0}, c);
   const pair_list& l = list.pairs();
   REQUIRE(l.pairs() == 3);
   // new pairs, sorted: (0,1) = old (2,1), (0,2) = old (2,0), (1,2) = old (1,0): all reversed
   CHECK(l.partner[l.begin(0)] == 1);
   CHECK(l.partner[l.begin(0) + 1] == 2);
   CHECK(l.partner[l.begin(1)] == 2);
-  CHECK(list.history(l.begin(0)) == vec3(-3.0, -2.0, -3.0));     // old (1,2)
-  CHECK(list.history(l.begin(0) + 1) == vec3(-2.0, -2.0, -3.0)); // old (0,2)
-  CHECK(list.history(l.begin(1)) == vec3(-1.0, -2.0, -3.0));     // old (0,1)
-  for (index_t k = 0; k < 3; ++k) CHECK(list.touching(k));
+  CHECK(c.history(l.begin(0)) == vec3(-3.0, -2.0, -3.0));     // old (1,2)
+  CHECK(c.history(l.begin(0) + 1) == vec3(-2.0, -2.0, -3.0)); // old (0,2)
+  CHECK(c.history(l.begin(1)) == vec3(-1.0, -2.0, -3.0));     // old (0,1)
+  for (index_t k = 0; k < 3; ++k) CHECK(c.touching(k));
   // a rolling spring history (paired) reverses both parts
   const paired_history<vec3, vec3> h{vec3(1, 0, 0), vec3(0, 2, 0)};
   CHECK(reversed_history(h).tangential == vec3(-1, 0, 0));

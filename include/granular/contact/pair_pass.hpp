@@ -1,8 +1,10 @@
 #pragma once
 // The pair pass of the step: distance checks over the neighbour list inline, touching pairs
 // evaluated out of line (the paper's scene is dilute: about 1% of the entries touch), their
-// forces and torques added to the spheres in list order. On a team each thread checks the
-// rows it owns into its own buffer (a pair's history belongs to its row, so to one thread),
+// forces and torques added to the spheres in list order; the contacts (histories, touch flags)
+// are the store's entries of the same index (contact/pair_contact_store.hpp). On a team each thread
+// checks the rows it owns into its own buffer (a pair's history belongs to its row, so to one
+// thread),
 // then adds to the spheres it owns, walking every buffer in list order: each sphere sums its
 // contacts in the serial order, so the result is bit-identical for any thread count.
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <granular/contact/pair_table.hpp>
 #include <granular/core/sentinel.hpp>
 #include <granular/core/types.hpp>
+#include <granular/neighbor/pair_list.hpp>
 
 namespace granular {
 
@@ -35,12 +38,12 @@ public:
 
   /// Called by every thread of the team; forces must hold their reset values on entry.
   /// With force_call::set_up no history is written (contact/force_call.hpp).
-  template <class Team, class Particles, class Bnd, class List>
-  pair_tally run(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, List& list, real dt,
-                 force_call call = force_call::step) {
+  template <class Team, class Particles, class Bnd, class Contacts>
+  pair_tally run(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, const pair_list& list,
+                 Contacts& contacts, real dt, force_call call = force_call::step) {
     auto& buf = buffers_[static_cast<std::size_t>(tm.rank())];
     buf.clear();
-    check_rows(tm, p, prm, bnd, list, dt, call, buf);
+    check_rows(tm, p, prm, bnd, list, contacts, dt, call, buf);
     if constexpr (Team::parallel) gather_owned(tm, p);
     pair_tally t;
     const real* __restrict r = p.radius.data();
@@ -58,16 +61,16 @@ public:
     contact_result c;
   };
 
-  /// One touching pair (entry k of the list): its history marked and the law evaluated.
-  template <class Particles, class List>
-  [[gnu::noinline]] static contact_record evaluate(const Particles& p, const pair_table<params_type>& prm, List& list,
-                                                   index_t i, index_t j, index_t k, const vec3& d, real r2, real dt,
-                                                   force_call call = force_call::step) {
+  /// One touching pair (contact k of the store): its history marked and the law evaluated.
+  template <class Particles, class Contacts>
+  [[gnu::noinline]] static contact_record evaluate(const Particles& p, const pair_table<params_type>& prm,
+                                                   Contacts& contacts, index_t i, index_t j, index_t k, const vec3& d,
+                                                   real r2, real dt, force_call call = force_call::step) {
     [[maybe_unused]] history_type none{};
     history_type& h = [&]() -> history_type& {
-      if constexpr (Law::has_friction) return list.history(k); else return none;
+      if constexpr (Law::has_friction) return contacts.history(k); else return none;
     }();
-    if constexpr (Law::has_friction) list.mark_touching(k);
+    if constexpr (Law::has_friction) contacts.mark_touching(k);
     const auto& pij = prm(p.species[i], p.species[j]);
     return {i, j, with_history(call, h, dt, [&](history_type& hh, real tau) {
               return sphere_contact<Law>(p, i, j, d, r2, pij, hh, tau);
@@ -86,13 +89,13 @@ public:
 
 private:
 
-  template <class Team, class Particles, class Bnd, class List>
-  void check_rows(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, List& list, real dt,
-                  force_call call, std::vector<contact_record>& buf) {
+  template <class Team, class Particles, class Bnd, class Contacts>
+  void check_rows(Team tm, Particles& p, const pair_table<params_type>& prm, const Bnd& bnd, const pair_list& list,
+                  Contacts& contacts, real dt, force_call call, std::vector<contact_record>& buf) {
     const real* __restrict x = p.position.data()->data();
     const real* __restrict r = p.radius.data();
-    const index_t* __restrict partner = list.pairs().partner.data();
-    const index_t* __restrict offset = list.pairs().offset.data();
+    const index_t* __restrict partner = list.partner.data();
+    const index_t* __restrict offset = list.offset.data();
     tm.for_owned(p.size(), [&](std::size_t i) {
       const real xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], ri = r[i];
       const index_t end = offset[i + 1];
@@ -103,9 +106,9 @@ private:
         const real r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const real rs = ri + r[j];
         if (r2 < rs * rs) [[unlikely]] {
-          buf.push_back(evaluate(p, prm, list, static_cast<index_t>(i), j, k, d, r2, dt, call));
+          buf.push_back(evaluate(p, prm, contacts, static_cast<index_t>(i), j, k, d, r2, dt, call));
         } else if constexpr (Law::has_friction) {
-          if (list.touching(k)) [[unlikely]] list.forget(k); // the contact opened
+          if (contacts.touching(k)) [[unlikely]] contacts.forget(k); // the contact opened
         }
       }
     });

@@ -36,7 +36,7 @@ public:
                 vec3 gravity = vec3::Zero())
       : p_(std::move(p)), pair_(std::move(pair_params)), wall_(std::move(wall_params)),
         walls_(walls), bnd_(bnd), g_(gravity) {
-    list_.rebuild(team<false>{}, p_, bnd_);
+    list_.rebuild(team<false>{}, p_, bnd_, contacts_);
     pairs_.reserve_threads(1);
     wall_pass_.resize(p_.size());
   }
@@ -59,7 +59,7 @@ public:
     const std::size_t n = p_.size();
     load(s);
     for (std::size_t i = 0; i < n; ++i) p_.force[i] = p_.mass[i] * g_;
-    pairs_.run(team<false>{}, p_, pair_, bnd_, list_, 0.0);
+    pairs_.run(team<false>{}, p_, pair_, bnd_, list_.pairs(), contacts_, 0.0);
     if constexpr (Walls::count > 0) {
       const wall_settings ws{0.0, std::numeric_limits<real>::infinity(), false};
       const wall_tally w = wall_pass_.run(team<false>{}, p_, wall_, wall_pass_.state(walls_, t), ws, 0);
@@ -100,6 +100,7 @@ private:
   Bnd bnd_;
   vec3 g_;
   neighbor_list<all_pairs, typename Law::history_type> list_;
+  pair_contact_store<typename Law::history_type> contacts_; ///< empty: a frictionless law keeps no history
   pair_pass<Law> pairs_;
   wall_pass<Law, Walls> wall_pass_;
 };

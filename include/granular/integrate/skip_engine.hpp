@@ -18,8 +18,9 @@
 //      every few hundred steps the rows against all pairs.
 // Valid only when a free sphere feels nothing but gravity and its flight is the exact parabola:
 // the scene must be a SkipEligibleScene (integrate/skip_eligibility.hpp). The engine owns the
-// schedule, the rows with the pair contacts, and its scratch; it changes places with the step
-// engine at a checkpoint by one conversion each way (begin, hand_over). While it runs, the awake
+// schedule, the rows (whose pairs are ids in the state's contact store) and its scratch; it
+// changes places with the step engine at a checkpoint by one conversion each way (begin,
+// hand_over). While it runs, the awake
 // spheres' fields live in a compact block (integrate/awake_block.hpp), read from the particle
 // store at the start of run() and written back when a sphere falls asleep and at its end.
 #include <algorithm>
@@ -87,29 +88,34 @@ public:
   }
 
   /// The change of engine from the step engine (set-up, or a state of the step engine): everyone
-  /// awake, rows from the current (wrapped) positions, the histories of the touching pairs taken
-  /// over from the step engine's list.
+  /// awake, rows from the current (wrapped) positions. A pair of the rows that the list holds
+  /// keeps its contact (the list entry's id in the store, with its history); the list's other
+  /// entries go back to the store.
   void begin(state_type& s, const list_type& list) {
     const std::size_t n = s.p.size();
     ff_.resize(n);
     s.wrap_positions();
-    rows_.build(s.p, s.boundary, list.search().skin);
-    const auto& l = list.pairs();
-    for (std::size_t i = 0; i < n; ++i)
-      for (index_t k = l.begin(i); k < l.end(i); ++k) {
-        if (!list.touching(k)) continue;
-        const auto id = rows_.find(static_cast<index_t>(i), l.partner[k]);
-        if (id < 0) throw std::logic_error("skip_engine: a touching pair is out of its rows' range");
-        rows_.history(static_cast<index_t>(id)) = list.histories()[k];
-        rows_.mark_touching(static_cast<index_t>(id));
-      }
+    auto& c = s.contacts;
+    std::vector<std::uint8_t> kept(c.size(), 0);
+    rows_.build(s.p, s.boundary, list.search().skin, c, [&](index_t i, index_t j) {
+      const index_t k = list.find(static_cast<std::size_t>(i), j);
+      if (k != contact_source::none) kept[k] = 1;
+      return k;
+    });
+    c.give_to_rows();
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      if (kept[k]) continue;
+      if (c.touching(static_cast<index_t>(k))) throw std::logic_error("skip_engine: a touching pair is out of its rows' range");
+      c.release(static_cast<index_t>(k));
+    }
     reset_scratch(n);
   }
 
   /// The change of engine to the step engine, between run() calls, when every sleeper already
   /// holds its exact state at this step: what the step engine lacks is the sleepers' free-flight
-  /// force and torque (a sleeper touches nothing), a list of the current positions, and the
-  /// contact histories, which this engine keeps in its rows. The engine is left empty.
+  /// force and torque (a sleeper touches nothing) and a list of the current positions, with the
+  /// store laid out in its order (each entry takes its pair's contact from the rows, as a
+  /// rebuild carries them). The engine is left empty.
   void hand_over(state_type& s, list_type& list) {
     const std::size_t n = s.p.size();
     if (ff_.size() != n) throw invalid_parameter("checkpoint holds a free-flight state of " + std::to_string(ff_.size()) + " spheres for " + std::to_string(n));
@@ -119,20 +125,17 @@ public:
         s.p.rotation.torque[i].setZero();
       }
     s.wrap_positions();
-    list.rebuild(team<false>{}, s.p, s.boundary);
-    const auto& l = list.pairs();
-    for (index_t k = 0; k < static_cast<index_t>(l.pairs()); ++k)
-      list.forget(k); // the list's own histories are those of the skip path's start
+    std::size_t touching = 0, handed = 0;
     for (std::size_t i = 0; i < n; ++i)
-      for (const auto& e : rows_.row(i)) {
-        if (!rows_.touching(e.pair) || e.partner < static_cast<index_t>(i)) continue; // each pair once, from its first sphere
-        index_t k = l.begin(i);
-        while (k < l.end(i) && l.partner[k] != e.partner) ++k;
-        if (k == l.end(i)) // cannot happen: the rows' skin is the list's
-          throw std::logic_error("skip_engine: a touching pair of the skip path is out of the list's range");
-        list.history(k) = rows_.history(e.pair);
-        list.mark_touching(k);
-      }
+      for (const auto& e : rows_.row(i)) touching += e.partner > static_cast<index_t>(i) && s.contacts.touching(e.pair);
+    list.rebuild(s.p, s.boundary, s.contacts, [&](index_t i, index_t j) {
+      const auto k = rows_.find(i, j);
+      if (k < 0 || !s.contacts.touching(static_cast<index_t>(k))) return contact_source{};
+      ++handed;
+      return contact_source{static_cast<index_t>(k)};
+    });
+    if (handed != touching) // cannot happen: the rows' skin is the list's
+      throw std::logic_error("skip_engine: a touching pair of the skip path is out of the list's range");
     clear();
   }
 
@@ -143,14 +146,14 @@ public:
   }
 
   template <class Archive>
-  void save(Archive& a) const {
+  void save(const state_type& s, Archive& a) const {
     ff_.save(a);
-    rows_.save(a);
+    rows_.save(a, s.contacts);
   }
   template <class Archive>
-  void load(Archive& a) {
+  void load(state_type& s, Archive& a) {
     ff_.load(a);
-    rows_.load(a);
+    rows_.load(a, s.contacts);
     reset_scratch(ff_.size());
   }
 
@@ -161,15 +164,15 @@ public:
     for (std::size_t i = 0; i < ff_.size(); ++i)
       for (const auto& e : rows_.row(i))
         if (e.partner > static_cast<index_t>(i) && s.touching(static_cast<index_t>(i), e.partner))
-          f(static_cast<index_t>(i), e.partner, rows_.history(e.pair));
+          f(static_cast<index_t>(i), e.partner, s.contacts.history(e.pair));
   }
   /// Every pair of the rows, touching or not, once, as f(i, j, history), i < j, in the order of
   /// the rows: the pairs that can touch before the next refresh (simulation::pairs()).
   template <class F>
-  void for_each_pair(F&& f) const {
+  void for_each_pair(const state_type& s, F&& f) const {
     for (std::size_t i = 0; i < ff_.size(); ++i)
       for (const auto& e : rows_.row(i))
-        if (e.partner > static_cast<index_t>(i)) f(static_cast<index_t>(i), e.partner, rows_.history(e.pair));
+        if (e.partner > static_cast<index_t>(i)) f(static_cast<index_t>(i), e.partner, s.contacts.history(e.pair));
   }
 
   const free_flight_counters& counters() const { return ff_.counters; }
@@ -251,7 +254,7 @@ private:
     s.boundary.wrap(w);
     ff_.shift(i, w - x);
     const auto& f = ff_.flight(i);
-    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), [&](index_t, index_t j) { drop_clearance(j); });
+    rows_.refresh(s.p, s.boundary, i, f.position(t, s.s.gravity), s.contacts, [&](index_t, index_t j) { drop_clearance(j); });
     ++ff_.counters.row_refreshes;
     if (!schedule_sleeper(s, i, f)) wake(s, i, s.n, close);
   }
@@ -329,7 +332,7 @@ private:
       s.boundary.wrap(x);
       awake_.scratch[a].clearance.drop();
       add_to_partners(i, -1); // i leaves its old partners' counts
-      rows_.refresh(s.p, s.boundary, i, x, [&](index_t, index_t j) { drop_clearance(j); });
+      rows_.refresh(s.p, s.boundary, i, x, s.contacts, [&](index_t, index_t j) { drop_clearance(j); });
       awake_.reference[a] = x;
       add_to_partners(i, +1); // and joins its new ones'
       awake_.scratch[a].awake_partners = count_awake_partners(i);
@@ -458,7 +461,7 @@ private:
       s.boundary.minimum_image(d);
       const real r2 = d.squaredNorm(), rs = ri + q.radius[b];
       if (r2 < rs * rs) [[unlikely]] touch(s, {i, a}, {j, b}, k, d, r2, tally);
-      else if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+      else if (s.contacts.touching(k)) [[unlikely]] s.contacts.forget(k);
       if (left == 0) return;
     }
   }
@@ -495,7 +498,7 @@ private:
         }
         touch(s, {i, a}, {j, awake_slot(j)}, k, d, r2, tally);
       } else {
-        if (rows_.touching(k)) [[unlikely]] rows_.forget(k);
+        if (s.contacts.touching(k)) [[unlikely]] s.contacts.forget(k);
         if (sleeper) {
           const real gj = std::sqrt(r2) - rs;
           if (gj < gap1) { // a new nearest: the one before joins the others
@@ -528,8 +531,8 @@ private:
       std::swap(i, j);
     }
     auto& q = awake_.p;
-    const auto c = pass::evaluate(q, s.pair_params, rows_, static_cast<index_t>(i.slot), static_cast<index_t>(j.slot), k, d,
-                                  r2, s.s.dt);
+    const auto c = pass::evaluate(q, s.pair_params, s.contacts, static_cast<index_t>(i.slot), static_cast<index_t>(j.slot), k,
+                                  d, r2, s.s.dt);
     pass::apply(q, c);
     awake_.touched_at[i.slot] = awake_.touched_at[j.slot] = s.n;
     ++tally.contacts;
@@ -679,7 +682,7 @@ private:
   }
 
   free_flight_schedule ff_; ///< sleep states and events
-  rows_type rows_;          ///< the rows refreshed per sphere, with the pair contacts
+  rows_type rows_;          ///< the rows refreshed per sphere (their pairs: ids in the state's contact store)
   block_type awake_; ///< the awake spheres' fields, clearances and counts, by slot
   /// slot_[i]: sphere i's slot in the block, or `asleep`: the one load per row entry that tells
   /// the pair pass whether a partner sleeps (4 bytes a sphere, so that more of them stay in

@@ -9,8 +9,8 @@
 //      forces (core/body_forces.hpp); 5. the verdict of the sentinels (simulation_state::verdict).
 // Each phase is written once, for one thread or an OpenMP team (core/work_sharing.hpp); a
 // phase reports to its thread's slot, and faults leave the loop as values, raised once.
-// The engine owns the neighbour list with the pair contacts (histories, touch flags), the pair
-// pass's buffers and the threads' slots; it renumbers the spheres in cell order on request. With
+// The engine owns the neighbour list, whose entries are the ids of the pair contacts in the
+// state's store (contact/pair_contact_store.hpp), the pair pass's buffers and the threads' slots; it renumbers the spheres in cell order on request. With
 // pair forces the list is also rebuilt when a sphere has moved (skin - reach)/2, so that it
 // holds every pair within R_i + R_j + reach.
 #include <algorithm>
@@ -58,7 +58,7 @@ public:
 
   /// The list and its contacts from the current (wrapped) positions: set-up, and a state
   /// handed over by the skip engine.
-  void rebuild(const state_type& st) { list_.rebuild(team<false>{}, st.p, st.boundary); }
+  void rebuild(state_type& st) { list_.rebuild(team<false>{}, st.p, st.boundary, st.contacts); }
 
   /// Phases 3 to 5 on the current positions (set-up): forces must hold their reset values.
   /// A set-up call: no time passes, so no contact history is written (contact/force_call.hpp;
@@ -77,7 +77,7 @@ public:
     const std::vector<index_t> new_of_old = inverse_order(order);
     apply_order(st.p, order);
     st.wall_contacts.renumber(order);
-    list_.renumber(new_of_old);
+    list_.renumber(new_of_old, st.contacts);
     if (st.ids.empty()) st.ids = order;
     else apply_order(st.ids, order);
     st.slot_by_id = inverse_order(st.ids);
@@ -92,7 +92,7 @@ public:
     for (std::size_t i = 0; i < l.particles(); ++i)
       for (index_t k = l.begin(i); k < l.end(i); ++k) {
         if (!st.touching(static_cast<index_t>(i), l.partner[k])) continue;
-        if constexpr (list_type::has_history) f(static_cast<index_t>(i), l.partner[k], list_.histories()[k]);
+        if constexpr (list_type::has_history) f(static_cast<index_t>(i), l.partner[k], st.contacts.history(k));
         else f(static_cast<index_t>(i), l.partner[k], typename state_type::history_type{});
       }
   }
@@ -100,10 +100,11 @@ public:
   const list_type& list() const { return list_; }
   list_type& list() { return list_; }
 
+  /// The list with the contacts in its order (none while the skip engine holds them).
   template <class Archive>
-  void save(Archive& a) const { list_.save(a); }
+  void save(const state_type& st, Archive& a) const { list_.save(a, st.contacts); }
   template <class Archive>
-  void load(Archive& a) { list_.load(a); }
+  void load(state_type& st, Archive& a) { list_.load(a, st.contacts); }
   std::size_t memory_bytes() const { return list_.memory_bytes(); }
 
 private:
@@ -120,7 +121,7 @@ private:
       sphere_pass(tm, st, k > 0);
       tm.single([&] { neighbor_decision(tm, st); });
       if (st.fault) break; // every thread reads it after the single's barrier
-      if (rebuild_now_) list_.rebuild(tm, st.p, st.boundary);
+      if (rebuild_now_) list_.rebuild(tm, st.p, st.boundary, st.contacts);
       tm.master([&] { st.timer.lap(st.profile.neighbor); });
       force_passes(tm, st);
       if (!st.verdict(tm, slots_)) break;
@@ -181,7 +182,7 @@ private:
   template <class Team>
   void force_passes(Team tm, state_type& st, force_call call = force_call::step) {
     step_slot& slot = slots_[static_cast<std::size_t>(tm.rank())];
-    slot.pairs = pairs_.run(tm, st.p, st.pair_params, st.boundary, list_, st.s.dt, call);
+    slot.pairs = pairs_.run(tm, st.p, st.pair_params, st.boundary, list_.pairs(), st.contacts, st.s.dt, call);
     tm.master([&] { st.timer.lap(st.profile.pairs); });
     if constexpr (wall_count > 0)
       slot.walls = st.wall_contacts.run(tm, st.p, st.wall_params, st.wall_contacts.state(st.walls, st.time()), st.wall_s, st.n,

@@ -13,10 +13,12 @@
 // range are added from a grid of the references. Nothing is set by the fastest sphere: a slow
 // sphere keeps its row for as long as it stays within its skin.
 //
-// Pairs live in a pool (ids reused through a free list); a pair holds its two spheres (lower
-// index first, as in the half list), one contact history and the touch flag. A row is the
-// list of the sphere's pair ids, in the order they were added: the order of the pair pass,
-// hence deterministic. The references are binned in one grid per size class (up to four
+// A pair is named by its id in the simulation's contact store (contact/pair_contact_store.hpp), which
+// holds its history and touch flag and reuses the ids of dropped pairs; the rows keep each
+// pair's two spheres (lower index first, as in the half list) and a mark. At the start the
+// rows take the ids of the pairs they share with the step engine's list, so no history moves.
+// A row is the list of the sphere's pair ids, in the order they were added: the order of the
+// pair pass, hence deterministic. The references are binned in one grid per size class (up to four
 // distinct radii; more share one grid), each with cells at least 2 R_class + skin wide,
 // wrapped on the periodic axes and clamped on the open ones (neighbor/cell_grid.hpp, the grid
 // of the step engine's verlet_list too): a small sphere among large ones scans few candidates
@@ -32,7 +34,7 @@
 #include <type_traits>
 #include <vector>
 
-#include <granular/contact/history.hpp>
+#include <granular/contact/pair_contact_store.hpp>
 #include <granular/core/types.hpp>
 #include <granular/neighbor/cell_grid.hpp>
 
@@ -50,9 +52,16 @@ public:
     friend bool operator==(const row_entry&, const row_entry&) = default;
   };
 
-  /// Rows from scratch for positions x (wrapped), radii R and the skin.
-  template <class Particles, class Boundary>
-  void build(const Particles& p, const Boundary& b, real skin) {
+  /// Every pair a new id (build's default).
+  struct new_ids {
+    index_t operator()(index_t, index_t) const { return contact_source::none; }
+  };
+
+  /// Rows from scratch for positions x (wrapped), radii R and the skin. A pair (i, j), i < j,
+  /// takes the id adopt(i, j) (a contact of the store that it keeps, with its history), or a
+  /// new one when that is contact_source::none.
+  template <class Particles, class Boundary, class Adopt = new_ids>
+  void build(const Particles& p, const Boundary& b, real skin, pair_contact_store<History>& contacts, Adopt&& adopt = {}) {
     const std::size_t n = p.size();
     skin_ = skin;
     make_grids(p, b);
@@ -60,17 +69,21 @@ public:
     cell_of_.assign(n, 0);
     slot_.assign(n, 0);
     rows_.assign(n, {});
-    first_.clear(); second_.clear(); hist_.clear(); touch_.clear(); free_.clear(); mark_.clear();
+    first_.assign(contacts.size(), 0); second_.assign(contacts.size(), 0); mark_.assign(contacts.size(), -1);
     for (std::size_t i = 0; i < n; ++i) {
       ref_[i] = p.position[i];
       insert(static_cast<index_t>(i), grids_[class_of_[i]].cell_index(ref_[i]));
     }
     for (std::size_t i = 0; i < n; ++i)
-      add_partners(p, b, static_cast<index_t>(i), [&](index_t j) { return j > static_cast<index_t>(i); }, [](pair_id, index_t) {});
+      add_partners(p, b, static_cast<index_t>(i), [&](index_t j) { return j > static_cast<index_t>(i); },
+                   [&](index_t j) {
+                     const index_t k = adopt(static_cast<index_t>(i), j);
+                     return k == contact_source::none ? contacts.add() : k;
+                   },
+                   [](pair_id, index_t) {});
   }
 
   std::size_t size() const { return rows_.size(); }
-  std::size_t pool_size() const { return first_.size(); }
   real skin() const { return skin_; }
   const vec3& reference(std::size_t i) const { return ref_[i]; }
   /// |x - r_i|^2 (no image: x and r_i are unwrapped alike between refreshes).
@@ -87,23 +100,17 @@ public:
     return -1;
   }
 
-  History& history(pair_id k) { return hist_[k]; }
-  const History& history(pair_id k) const { return hist_[k]; }
-  bool touching(pair_id k) const { return touch_[k] != 0; }
-  void mark_touching(pair_id k) { touch_[k] = 1; }
-  void forget(pair_id k) {
-    clear_history(hist_[k]);
-    touch_[k] = 0;
-  }
   /// A step the user keeps with a pair (free-flight skipping: how far its contact prediction
   /// reaches); -1 for a pair just added.
   std::int64_t mark(pair_id k) const { return mark_[k]; }
   void set_mark(pair_id k, std::int64_t step) { mark_[k] = step; }
 
   /// Sphere i (now at x, wrapped) takes x as its reference; its row loses the pairs out of
-  /// range that do not touch and gains those in range. on_new(k, j) for each new pair.
+  /// range that do not touch (their ids go back to the store) and gains those in range (new
+  /// ids). on_new(k, j) for each new pair.
   template <class Particles, class Boundary, class OnNew>
-  [[gnu::noinline]] void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x, OnNew&& on_new) {
+  [[gnu::noinline]] void refresh(const Particles& p, const Boundary& b, index_t i, const vec3& x,
+                                 pair_contact_store<History>& contacts, OnNew&& on_new) {
     ref_[i] = x;
     const std::size_t c = grids_[class_of_[i]].cell_index(x);
     if (c != cell_of_[i]) {
@@ -116,22 +123,25 @@ public:
     std::size_t kept = 0;
     for (std::size_t m = 0; m < row.size(); ++m) {
       const auto [k, j] = row[m];
-      if (touch_[k] || in_range(p, b, i, j)) {
+      if (contacts.touching(k) || in_range(p, b, i, j)) {
         row[kept++] = row[m];
         continue;
       }
       auto& rj = rows_[j];
       rj.erase(std::find(rj.begin(), rj.end(), row_entry{k, i}));
-      free_.push_back(k);
+      contacts.release(k);
     }
     row.resize(kept);
-    add_partners(p, b, i, [&](index_t j) { return find(i, j) < 0; }, on_new);
+    add_partners(p, b, i, [&](index_t j) { return find(i, j) < 0; }, [&](index_t) { return contacts.add(); }, on_new);
   }
 
+  /// The rows with the store's contacts, which they hold (none when the rows are empty).
   template <class Archive>
-  void save(Archive& a) const {
+  void save(Archive& a, const pair_contact_store<History>& contacts) const {
     a.put(skin_); a.put(ref_); a.put(cell_of_); a.put(class_of_);
-    a.put(first_); a.put(second_); a.put(hist_); a.put(touch_); a.put(free_); a.put(mark_);
+    a.put(first_); a.put(second_);
+    contacts.save_pool(a, !ref_.empty());
+    a.put(mark_);
     put_nested(a, rows_);
     a.put(std::uint64_t{grids_.size()});
     for (const auto& g : grids_) {
@@ -146,9 +156,11 @@ public:
     }
   }
   template <class Archive>
-  void load(Archive& a) {
+  void load(Archive& a, pair_contact_store<History>& contacts) {
     a.get(skin_); a.get(ref_); a.get(cell_of_); a.get(class_of_);
-    a.get(first_); a.get(second_); a.get(hist_); a.get(touch_); a.get(free_); a.get(mark_);
+    a.get(first_); a.get(second_);
+    contacts.load_pool(a, !ref_.empty());
+    a.get(mark_);
     get_nested(a, rows_);
     std::uint64_t grids = 0;
     a.get(grids);
@@ -171,9 +183,8 @@ public:
 
   std::size_t memory_bytes() const {
     std::size_t b = ref_.capacity() * sizeof(vec3) + (cell_of_.capacity() + slot_.capacity()) * sizeof(index_t) +
-                    (first_.capacity() + second_.capacity() + free_.capacity()) * sizeof(index_t) + touch_.capacity() +
-                    mark_.capacity() * sizeof(std::int64_t) +
-                    hist_.capacity() * sizeof(History) + class_of_.capacity();
+                    (first_.capacity() + second_.capacity()) * sizeof(index_t) +
+                    mark_.capacity() * sizeof(std::int64_t) + class_of_.capacity();
     for (const auto& r : rows_) b += r.capacity() * sizeof(row_entry) + sizeof(r);
     for (const auto& g : grids_) b += g.cells.memory_bytes();
     return b;
@@ -221,9 +232,10 @@ private:
     return d.squaredNorm() < s * s;
   }
 
-  /// Adds a pair (i, j) for every j in range of i's reference that `wanted(j)`, in grid order.
-  template <class Particles, class Boundary, class Wanted, class OnNew>
-  void add_partners(const Particles& p, const Boundary& b, index_t i, Wanted&& wanted, OnNew&& on_new) {
+  /// Adds a pair (i, j) for every j in range of i's reference that `wanted(j)`, in grid order,
+  /// with the id id_for(j).
+  template <class Particles, class Boundary, class Wanted, class IdFor, class OnNew>
+  void add_partners(const Particles& p, const Boundary& b, index_t i, Wanted&& wanted, IdFor&& id_for, OnNew&& on_new) {
     const vec3& x = ref_[i];
     const real ri = p.radius[i];
     for (const grid& g : grids_) {
@@ -237,26 +249,19 @@ private:
           if (!(d2 < range2)) continue; // out of range of the class's largest radius
           const index_t j = e.sphere;
           const real s = ri + p.radius[j] + skin_; // as in_range
-          if (d2 < s * s && wanted(j)) on_new(add_pair(i, j), j);
+          if (d2 < s * s && wanted(j)) on_new(add_pair(i, j, id_for(j)), j);
         }
       });
     }
   }
 
-  pair_id add_pair(index_t i, index_t j) {
-    pair_id k;
-    if (!free_.empty()) {
-      k = free_.back();
-      free_.pop_back();
-    } else {
-      k = static_cast<pair_id>(first_.size());
-      first_.push_back(0); second_.push_back(0); hist_.push_back(zero_history<History>()); touch_.push_back(0);
-      mark_.push_back(-1);
+  /// Pair (i, j) with the store's id k (its history zero, or adopted with its own).
+  pair_id add_pair(index_t i, index_t j, pair_id k) {
+    if (static_cast<std::size_t>(k) >= first_.size()) {
+      first_.resize(k + 1); second_.resize(k + 1); mark_.resize(k + 1);
     }
     first_[k] = std::min(i, j);
     second_[k] = std::max(i, j);
-    hist_[k] = zero_history<History>();
-    touch_[k] = 0;
     mark_[k] = -1;
     rows_[i].push_back({k, j});
     rows_[j].push_back({k, i});
@@ -290,9 +295,7 @@ private:
   std::vector<std::uint8_t> class_of_;
   std::vector<vec3> ref_;
   std::vector<index_t> cell_of_, slot_;
-  std::vector<index_t> first_, second_, free_;
-  std::vector<History> hist_;
-  std::vector<std::uint8_t> touch_;
+  std::vector<index_t> first_, second_;
   std::vector<std::int64_t> mark_;
   std::vector<std::vector<row_entry>> rows_;
 };

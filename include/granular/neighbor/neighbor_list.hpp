@@ -1,9 +1,10 @@
 #pragma once
-// The neighbour list of a simulation as one object: a search policy, the half list it builds
-// (pair_list), one contact history per list entry, and the "in contact at the last
-// evaluation" flags. One rebuild serves set-up, checkpoints and the step, on one thread or on
-// a team: the search's rows are built in parallel when it can (ParallelNeighborSearch), and
-// the histories of pairs that stay in the list are carried across (carry_pair_values).
+// The neighbour list of a simulation as one object: a search policy and the half list it builds
+// (pair_list). One rebuild serves set-up, checkpoints and the step, on one thread or on a team:
+// the search's rows are built in parallel when it can (ParallelNeighborSearch). The contacts of
+// the list's pairs (histories, touch flags) live in the simulation's one store
+// (contact/pair_contact_store.hpp), whose ids are the list's entries: each rebuild carries the
+// histories of the pairs that stay.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include <granular/contact/history.hpp>
+#include <granular/contact/pair_contact_store.hpp>
 #include <granular/core/concepts.hpp>
 #include <granular/core/types.hpp>
 #include <granular/core/work_sharing.hpp>
@@ -47,7 +49,6 @@ public:
 
   const Search& search() const { return search_; }
   const pair_list& pairs() const { return list_; }
-  const std::vector<History>& histories() const { return hist_; }
   std::size_t builds() const { return builds_; }
   /// Positions at the last build, 3N reals (searches that track displacement).
   const real* reference_data() const { return search_.reference_data(); }
@@ -58,9 +59,86 @@ public:
   }
 
   /// Rebuilds the list from the current (wrapped) positions and carries the histories of the
-  /// pairs that stay. Called by every thread of the team.
+  /// pairs that stay (the store is in the order of the list before). Called by every thread of
+  /// the team.
   template <class Team, class Particles, class Bnd>
-  void rebuild(Team tm, const Particles& p, const Bnd& b) {
+  void rebuild(Team tm, const Particles& p, const Bnd& b, pair_contact_store<History>& contacts) {
+    rebuild_pairs(tm, p, b);
+    tm.single([&] { finish_rebuild(contacts); });
+  }
+  /// The same on one thread, the contacts laid out anew in the list's order: the entry of pair
+  /// (i, j) takes source(i, j), a contact_source (the skip engine hands over its rows' ids).
+  template <class Particles, class Bnd, class Source>
+  void rebuild(const Particles& p, const Bnd& b, pair_contact_store<History>& contacts, Source&& source) {
+    rebuild_pairs(team<false>{}, p, b);
+    old_list_ = pair_list{};
+    std::size_t i = 0;
+    contacts.lay_out(list_.pairs(), [&](std::size_t k) {
+      while (k >= static_cast<std::size_t>(list_.end(i))) ++i;
+      return source(static_cast<index_t>(i), list_.partner[k]);
+    });
+  }
+
+  /// Entry k of the list's row i (its partner is j), or contact_source::none.
+  index_t find(std::size_t i, index_t j) const {
+    for (index_t k = list_.begin(i); k < list_.end(i); ++k)
+      if (list_.partner[k] == j) return k;
+    return contact_source::none;
+  }
+
+  /// The spheres were renumbered (slot i is now new_of_old[i]): the list and its contacts
+  /// move to the new numbers, each row sorted again; a pair whose order turns over gets the
+  /// reversed history (contact/history.hpp). The next rebuild then carries them as usual.
+  void renumber(const std::vector<index_t>& new_of_old, pair_contact_store<History>& contacts) {
+    struct entry {
+      index_t i, j, k;
+      bool reversed;
+    };
+    std::vector<entry> e;
+    e.reserve(list_.pairs());
+    for (std::size_t i = 0; i < list_.particles(); ++i)
+      for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const index_t a = new_of_old[i], b = new_of_old[list_.partner[k]];
+        e.push_back({std::min(a, b), std::max(a, b), k, b < a});
+      }
+    std::sort(e.begin(), e.end(), [](const entry& x, const entry& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+    const std::size_t n = list_.particles();
+    list_.clear(n);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (k < e.size() && static_cast<std::size_t>(e[k].i) == i) list_.partner.push_back(e[k++].j);
+      list_.offset.push_back(static_cast<index_t>(list_.partner.size()));
+    }
+    contacts.lay_out(e.size(), [&](std::size_t q) { return contact_source{e[q].k, e[q].reversed}; });
+  }
+
+  template <class Archive>
+  void save(Archive& a, const pair_contact_store<History>& contacts) const {
+    a.put(list_.offset); a.put(list_.partner);
+    contacts.save_entries(a);
+    search_.save_state(a);
+    a.put(std::uint64_t{builds_});
+  }
+  template <class Archive>
+  void load(Archive& a, pair_contact_store<History>& contacts) {
+    a.get(list_.offset); a.get(list_.partner);
+    contacts.load_entries(a);
+    search_.load_state(a);
+    std::uint64_t builds;
+    a.get(builds);
+    builds_ = builds;
+  }
+
+  std::size_t memory_bytes() const {
+    std::size_t b = list_.memory_bytes() + old_list_.memory_bytes();
+    if constexpr (requires { search_.memory_bytes(); }) b += search_.memory_bytes();
+    return b;
+  }
+
+private:
+  /// The pairs from the current positions; the list before is kept for the histories' carry.
+  template <class Team, class Particles, class Bnd>
+  void rebuild_pairs(Team tm, const Particles& p, const Bnd& b) {
     if constexpr (ParallelNeighborSearch<Search, Particles, Bnd>) {
       tm.single([&] {
         begin_rebuild();
@@ -75,83 +153,7 @@ public:
         search_.build(p, b, list_);
       });
     }
-    tm.single([&] { finish_rebuild(); });
   }
-
-  /// History of entry k, and whether the contact was touching at the last evaluation.
-  History& history(index_t k) { return hist_[k]; }
-  bool touching(index_t k) const { return touch_[k] != 0; }
-  void mark_touching(index_t k) { touch_[k] = 1; }
-  /// The contact of entry k opened: forget its history.
-  void forget(index_t k) {
-    clear_history(hist_[k]);
-    touch_[k] = 0;
-  }
-
-  /// The spheres were renumbered (slot i is now new_of_old[i]): the list and its histories
-  /// move to the new numbers, each row sorted again; a pair whose order turns over gets the
-  /// reversed history (contact/history.hpp). The next rebuild then carries them as usual.
-  void renumber(const std::vector<index_t>& new_of_old) {
-    struct entry {
-      index_t i, j;
-      History h;
-      std::uint8_t touching;
-    };
-    std::vector<entry> e;
-    e.reserve(list_.pairs());
-    for (std::size_t i = 0; i < list_.particles(); ++i)
-      for (index_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const index_t a = new_of_old[i], b = new_of_old[list_.partner[k]];
-        History h{};
-        std::uint8_t t = 0;
-        if constexpr (has_history) {
-          h = a < b ? hist_[k] : reversed_history(hist_[k]);
-          t = touch_[k];
-        }
-        e.push_back({std::min(a, b), std::max(a, b), h, t});
-      }
-    std::sort(e.begin(), e.end(), [](const entry& x, const entry& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
-    const std::size_t n = list_.particles();
-    list_.clear(n);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      while (k < e.size() && static_cast<std::size_t>(e[k].i) == i) list_.partner.push_back(e[k++].j);
-      list_.offset.push_back(static_cast<index_t>(list_.partner.size()));
-    }
-    if constexpr (has_history) {
-      for (std::size_t m = 0; m < e.size(); ++m) {
-        hist_[m] = e[m].h;
-        touch_[m] = e[m].touching;
-      }
-    }
-  }
-
-  template <class Archive>
-  void save(Archive& a) const {
-    a.put(list_.offset); a.put(list_.partner);
-    a.put(hist_);
-    search_.save_state(a);
-    a.put(std::uint64_t{builds_});
-  }
-  template <class Archive>
-  void load(Archive& a) {
-    a.get(list_.offset); a.get(list_.partner);
-    a.get(hist_);
-    search_.load_state(a);
-    std::uint64_t builds;
-    a.get(builds);
-    builds_ = builds;
-    derive_touch_flags();
-  }
-
-  std::size_t memory_bytes() const {
-    std::size_t b = list_.memory_bytes() + old_list_.memory_bytes() + touch_.capacity();
-    if constexpr (has_history) b += (hist_.capacity() + old_hist_.capacity()) * sizeof(History);
-    if constexpr (requires { search_.memory_bytes(); }) b += search_.memory_bytes();
-    return b;
-  }
-
-private:
   void begin_rebuild() {
     std::swap(list_, old_list_);
     ++builds_;
@@ -178,28 +180,13 @@ private:
   }
   /// Carries the histories, then frees the previous list (memory per sphere matters at
   /// L = 100 mm; a rebuild every few hundred steps may allocate).
-  void finish_rebuild() {
-    if constexpr (has_history) {
-      std::swap(hist_, old_hist_);
-      carry_pair_values(old_list_, old_hist_, list_, hist_, zero_history<History>());
-      derive_touch_flags();
-    }
+  void finish_rebuild(pair_contact_store<History>& contacts) {
+    contacts.carry(old_list_, list_);
     old_list_ = pair_list{};
-    old_hist_ = std::vector<History>{};
-  }
-  /// Flags from the histories (after a rebuild or a restart). A flag only decides whether a
-  /// zero history is written again: it has no numerical effect.
-  void derive_touch_flags() {
-    if constexpr (has_history) {
-      touch_.resize(hist_.size());
-      for (std::size_t k = 0; k < hist_.size(); ++k) touch_[k] = !history_is_zero(hist_[k]);
-    }
   }
 
   Search search_;
   pair_list list_, old_list_;
-  std::vector<History> hist_, old_hist_;
-  std::vector<std::uint8_t> touch_;
   std::size_t builds_ = 0;
   std::vector<std::vector<index_t>> rows_; ///< per-thread rows of a parallel build
   std::vector<index_t> row_count_;
