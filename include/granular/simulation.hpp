@@ -1,6 +1,6 @@
 #pragma once
 // The simulation: a state (simulation_state.hpp: particles, parameter tables, walls, boundary,
-// settings, clock, wall contacts) and the engine that steps it, composed from the scene's
+// settings, clock, the pair contacts of both engines, wall contacts) and the engine that steps it, composed from the scene's
 // policies at compile time. What a scene lacks costs nothing: no friction -> no rotation
 // fields, histories or torque work; no walls -> no wall pass; no observer -> nothing called.
 //
@@ -237,7 +237,7 @@ public:
     a.put(std::uint64_t{st_.p.size()});
     a.put(st_.n);
     st_.p.for_each_field([&](const auto& field) { a.put(field); });
-    step_.save(st_, a);
+    step_.save(a, st_);
     st_.wall_contacts.save(a);
     // One byte of flags: 1 = the skip engine's state follows, 2 = the ids follow (a file
     // written before renumbering existed has 0 or 1 here and loads as unrenumbered).
@@ -247,7 +247,7 @@ public:
       a.put(std::uint64_t{st_.renumberings});
     }
     if constexpr (can_skip_free_flight)
-      if (st_.s.skip_free_flight) skip_.save(st_, a);
+      if (st_.s.skip_free_flight) skip_.save(a, st_);
   }
 
   /// Read a state written by save() (same scene type and particle count), by either engine: a
@@ -262,19 +262,23 @@ public:
                               std::to_string(st_.p.size()));
     a.get(st_.n);
     st_.p.for_each_field([&](auto& field) { a.get(field); });
-    step_.load(st_, a);
+    step_.load(a, st_);
     st_.wall_contacts.load(a);
     std::uint8_t flags = 0;
     a.get(flags);
     load_ids(a, flags & 2);
     if constexpr (can_skip_free_flight) {
       // A state of the step engine continued with skipping: the first run() starts the skip
-      // engine from it (everyone awake, the touching pairs' histories taken from the list), as
-      // it does for a new scene. On the step engine the skip state is not kept.
+      // engine from it (everyone awake, the rows keeping the list's contacts), as it does for a
+      // new scene. On the step engine the skip state is not kept; one that never ran (a
+      // checkpoint of step 0) holds nothing to hand over: the list has the contacts.
       skip_.clear();
       if (flags & 1) {
-        skip_.load(st_, a);
-        if (!st_.s.skip_free_flight) skip_.hand_over(st_, step_.list());
+        skip_.load(a, st_);
+        if (!st_.s.skip_free_flight) {
+          if (skip_.started(st_.p.size())) skip_.hand_over(st_, step_.list());
+          else skip_.clear();
+        }
       }
     } else if (flags & 1) {
       throw invalid_parameter("checkpoint was written with free-flight skipping, which this scene cannot do");

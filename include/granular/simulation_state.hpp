@@ -1,11 +1,12 @@
 #pragma once
 // The state of a simulation, apart from the engine that steps it: the particles, the parameter
 // tables, walls, boundary, settings, the scene's extra forces (body and pair), the clock, the
-// pair contacts (one store for both engines, contact/pair_contact_store.hpp) and the wall contacts,
-// the ids of the slots, and what the last step found (contacts, fault, profile). Both stepping
-// engines (integrate/step_engine.hpp, integrate/skip_engine.hpp) advance it; each keeps its own
-// working members (the step engine's list, the skip engine's rows and schedule) apart. The phases that both engines share on it live
-// here: the force reset, the finite check, wrapping, and the verdict of a step.
+// pair contacts (one store for both engines, contact/pair_contact_store.hpp) and the wall
+// contacts, the ids of the slots, and what the last step found (contacts, fault, profile).
+// Both stepping engines (integrate/step_engine.hpp, integrate/skip_engine.hpp) advance it; each
+// keeps its own working members (the step engine's list, the skip engine's rows and schedule)
+// apart. The phases that both engines share on it live here: the force reset, the finite
+// check, wrapping, and the verdict of a step.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -16,9 +16,9 @@ using state = granular::simulation_state<my_scene>;
 struct forgetful_engine {
   void run(state& s, std::int64_t steps) { s.n += steps; }
   template <class Archive>
-  void save(const state&, Archive&) const {}
+  void save(Archive&, const state&) const {}
   template <class Archive>
-  void load(state&, Archive&) {}
+  void load(Archive&, state&) {}
   std::size_t memory_bytes() const { return 0; }
 };
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -64,10 +65,8 @@ TEST_CASE("contact store: a rebuild carries the pairs that stay; a layout takes 
   c.history(1) = vec3(0, 2, 0); // (0,2): stays
   c.mark_touching(1);
   c.history(2) = vec3::Zero(); // (1,2): stays, not touching
-  c.give_to_rows();
-  CHECK(!c.listed());
-  c.carry(before, after);
   CHECK(c.listed());
+  c.carry(before, after);
   REQUIRE(c.size() == 3);
   CHECK(c.history(0) == vec3(0, 2, 0));
   CHECK(c.touching(0)); // from its non-zero history
@@ -80,6 +79,9 @@ TEST_CASE("contact store: a rebuild carries the pairs that stay; a layout takes 
   CHECK(c.history(0) == vec3(0, -2, 0));
   CHECK(c.touching(0));
   CHECK(c.history(1) == vec3::Zero());
+  // while the rows hold the ids, there is no list order to carry from
+  c.give_to_rows();
+  CHECK_THROWS_AS(c.carry(after, before), std::logic_error);
 }
 
 TEST_CASE("contact store: checkpoints of the list's entries and of the rows' pool", "[contact][store]") {
@@ -103,7 +105,7 @@ TEST_CASE("contact store: checkpoints of the list's entries and of the rows' poo
   SECTION("an empty pool part leaves the store as the list left it") {
     binary_writer w;
     c.save_pool(w, false);
-    c.save_entries(w);
+    c.save_entries(w, 4);
     store_t d;
     for (int k = 0; k < 2; ++k) d.add();
     d.history(1) = vec3(7, 7, 7);
@@ -117,14 +119,15 @@ TEST_CASE("contact store: checkpoints of the list's entries and of the rows' poo
     CHECK(d.touching(2));
     CHECK(!d.touching(3));
   }
-  SECTION("while the rows hold the ids the list's part is empty") {
+  SECTION("while the rows hold the ids the list's part holds zero histories") {
     c.give_to_rows();
     binary_writer w;
-    c.save_entries(w);
+    c.save_entries(w, 3);
     store_t d;
     binary_reader r(w.bytes());
     d.load_entries(r);
-    CHECK(d.size() == 0);
+    REQUIRE(d.size() == 3);
+    for (index_t k = 0; k < 3; ++k) CHECK(d.history(k) == vec3::Zero());
   }
 }
 
@@ -151,7 +154,7 @@ void change_engines(const shaken_mixture::sim_t& sim, change_counts& n) {
   r.get(spheres);
   r.get(st.n);
   st.p.for_each_field([&](auto& field) { r.get(field); });
-  step.load(st, r);
+  step.load(r, st);
   // the touching entries: their pair, their id in the store and their history
   struct entry {
     std::ptrdiff_t id;
@@ -208,4 +211,21 @@ TEST_CASE("contact store: the skip engine starts on the step engine's contacts w
   REQUIRE(n.skip_contacts >= 15);
   CHECK(n.kept_in_place == n.touching);
   CHECK(n.handed_back == n.skip_contacts);
+}
+
+TEST_CASE("contact store: a skip run's checkpoint of step 0 continues on the step engine", "[contact][store][skip]") {
+  // Written before the first run(), the skip engine's part is empty (it has not started): the
+  // list holds the state's contacts, and the step engine continues from them as a step run
+  // would (loading used to try to hand an empty skip state over, and threw).
+  const auto p = shaken_mixture::gas(5, 250, 7);
+  run_settings skipping;
+  skipping.skip_free_flight = true;
+  const auto at_zero = shaken_mixture::make(p, skipping);
+  auto resumed = shaken_mixture::restored(at_zero, p, run_settings{});
+  auto plain = shaken_mixture::make(p, run_settings{});
+  resumed.run(3000);
+  plain.run(3000);
+  CHECK(resumed.particles().position == plain.particles().position);
+  CHECK(resumed.particles().velocity == plain.particles().velocity);
+  CHECK(resumed.pair_histories() == plain.pair_histories());
 }

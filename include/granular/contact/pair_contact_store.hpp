@@ -37,7 +37,7 @@ class pair_contact_store {
 public:
   static constexpr bool has_history = !std::is_empty_v<History>;
 
-  /// Ids in use or free (the step engine: its list's entries).
+  /// Ids in use or free (the step engine: its list's entries); 0 for a law without history.
   std::size_t size() const { return touch_.size(); }
   /// Whether the ids are the step engine's list entries (else the skip engine's rows hold them).
   bool listed() const { return listed_; }
@@ -57,6 +57,7 @@ public:
   // --- ids one at a time (the skip engine's rows) ---------------------------------------------
   /// A new contact with a zero history: the id released last, else a new one at the end.
   index_t add() {
+    static_assert(has_history, "ids one at a time are the skip engine's, which needs a law with history");
     if (!free_.empty()) {
       const index_t k = free_.back();
       free_.pop_back();
@@ -74,6 +75,7 @@ public:
   /// The step engine's list was rebuilt from `from` (the store in its order) to `to`: a pair in
   /// both keeps its history, a new pair starts at zero; touch flags from the histories.
   void carry(const pair_list& from, const pair_list& to) {
+    if (!listed_) throw std::logic_error("pair_contact_store::carry: the ids are not the list's (the rows hold them)");
     if constexpr (has_history) {
       const std::vector<History> old = std::move(hist_); // freed here: memory matters at L = 100 mm
       carry_pair_values(from, old, to, hist_, zero_history<History>());
@@ -83,7 +85,7 @@ public:
     listed_ = true;
   }
   /// A new layout of `entries` contacts: entry q takes the values of source(q) (a
-  /// contact_source), all other ids are gone.
+  /// contact_source), called for q = 0, 1, ... in order; all other ids are gone.
   template <class Source>
   void lay_out(std::size_t entries, Source&& source) {
     if constexpr (has_history) {
@@ -96,7 +98,7 @@ public:
         if constexpr (ReversibleHistory<History>) {
           if (s.reversed) h[q] = reversed_history(h[q]);
         } else if (s.reversed) {
-          throw std::logic_error("pair_contact_store: a history that cannot be reversed (ReversibleHistory) turned over");
+          throw std::logic_error("pair_contact_store: a history that cannot be reversed turned over");
         }
         t[q] = touch_[s.id];
       }
@@ -107,13 +109,13 @@ public:
     listed_ = true;
   }
 
-  /// The histories in list order, as the step engine's checkpoint holds them (none while the
-  /// rows hold the ids: the skip engine's part of the checkpoint has them); on load, touch
-  /// flags from the histories (a flag only decides whether a zero history is written again).
+  /// The histories of the list's `entries`, as the step engine's checkpoint holds them (zero
+  /// while the rows hold the ids: the skip engine's part of the checkpoint has them); on load,
+  /// touch flags from the histories (a flag only decides whether a zero history is written again).
   template <class Archive>
-  void save_entries(Archive& a) const {
+  void save_entries(Archive& a, std::size_t entries) const {
     if (listed_) a.put(hist_);
-    else a.put(std::vector<History>{});
+    else a.put(std::vector<History>(has_history ? entries : 0, zero_history<History>()));
   }
   template <class Archive>
   void load_entries(Archive& a) {

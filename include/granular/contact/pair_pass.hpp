@@ -2,11 +2,11 @@
 // The pair pass of the step: distance checks over the neighbour list inline, touching pairs
 // evaluated out of line (the paper's scene is dilute: about 1% of the entries touch), their
 // forces and torques added to the spheres in list order; the contacts (histories, touch flags)
-// are the store's entries of the same index (contact/pair_contact_store.hpp). On a team each thread
-// checks the rows it owns into its own buffer (a pair's history belongs to its row, so to one
-// thread),
-// then adds to the spheres it owns, walking every buffer in list order: each sphere sums its
-// contacts in the serial order, so the result is bit-identical for any thread count.
+// are the store's entries of the same index (contact/pair_contact_store.hpp). On a team each
+// thread checks the rows it owns into its own buffer (a pair's history belongs to its row, so
+// to one thread), then adds to the spheres it owns, walking every buffer in list order: each
+// sphere sums its contacts in the serial order, so the result is bit-identical for any thread
+// count.
 #include <algorithm>
 #include <cstddef>
 #include <vector>

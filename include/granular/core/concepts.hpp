@@ -196,7 +196,7 @@ concept ExactFreeFlightStepper = requires { requires bool(I::exact_free_flight);
 /// A stepping engine of a state St (simulation_state.hpp): it advances the state n steps
 /// (`run(state, n)`), shows its pair contacts (`for_each_contact(state, f)`: f(i, j, history)
 /// once for each pair touching at the last force evaluation, i < j), saves and loads what it
-/// keeps beyond the state (`save(state, archive)`, `load(state, archive)`: the ids it holds in
+/// keeps beyond the state (`save(archive, state)`, `load(archive, state)`: the ids it holds in
 /// the state's contact store are its own), and tells the bytes it holds. The step engine and the skip engine
 /// (integrate/step_engine.hpp, integrate/skip_engine.hpp) are its models.
 template <class E, class St>
@@ -205,8 +205,8 @@ concept SteppingEngine =
              void (*f)(index_t, index_t, const typename St::history_type&)) {
       e.run(st, n);
       ce.for_each_contact(cst, f);
-      ce.save(cst, w);
-      e.load(st, r);
+      ce.save(w, cst);
+      e.load(r, st);
       { ce.memory_bytes() } -> std::convertible_to<std::size_t>;
     };
 

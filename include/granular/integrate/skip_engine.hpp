@@ -96,6 +96,8 @@ public:
     ff_.resize(n);
     s.wrap_positions();
     auto& c = s.contacts;
+    if (!c.listed() || (state_type::list_type::has_history && c.size() != list.pairs().pairs()))
+      throw std::logic_error("skip_engine::begin: the contact store is not laid out in the list's order");
     std::vector<std::uint8_t> kept(c.size(), 0);
     rows_.build(s.p, s.boundary, list.search().skin, c, [&](index_t i, index_t j) {
       const index_t k = list.find(static_cast<std::size_t>(i), j);
@@ -105,7 +107,8 @@ public:
     c.give_to_rows();
     for (std::size_t k = 0; k < kept.size(); ++k) {
       if (kept[k]) continue;
-      if (c.touching(static_cast<index_t>(k))) throw std::logic_error("skip_engine: a touching pair is out of its rows' range");
+      if (c.touching(static_cast<index_t>(k)))
+        throw std::logic_error("skip_engine: a touching pair is out of its rows' range");
       c.release(static_cast<index_t>(k));
     }
     reset_scratch(n);
@@ -128,7 +131,7 @@ public:
     std::size_t touching = 0, handed = 0;
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& e : rows_.row(i)) touching += e.partner > static_cast<index_t>(i) && s.contacts.touching(e.pair);
-    list.rebuild(s.p, s.boundary, s.contacts, [&](index_t i, index_t j) {
+    list.rebuild_laid_out(s.p, s.boundary, s.contacts, [&](index_t i, index_t j) {
       const auto k = rows_.find(i, j);
       if (k < 0 || !s.contacts.touching(static_cast<index_t>(k))) return contact_source{};
       ++handed;
@@ -146,12 +149,12 @@ public:
   }
 
   template <class Archive>
-  void save(const state_type& s, Archive& a) const {
+  void save(Archive& a, const state_type& s) const {
     ff_.save(a);
     rows_.save(a, s.contacts);
   }
   template <class Archive>
-  void load(state_type& s, Archive& a) {
+  void load(Archive& a, state_type& s) {
     ff_.load(a);
     rows_.load(a, s.contacts);
     reset_scratch(ff_.size());

@@ -10,9 +10,10 @@
 // Each phase is written once, for one thread or an OpenMP team (core/work_sharing.hpp); a
 // phase reports to its thread's slot, and faults leave the loop as values, raised once.
 // The engine owns the neighbour list, whose entries are the ids of the pair contacts in the
-// state's store (contact/pair_contact_store.hpp), the pair pass's buffers and the threads' slots; it renumbers the spheres in cell order on request. With
-// pair forces the list is also rebuilt when a sphere has moved (skin - reach)/2, so that it
-// holds every pair within R_i + R_j + reach.
+// state's store (contact/pair_contact_store.hpp), the pair pass's buffers and the threads'
+// slots; it renumbers the spheres in cell order on request. With pair forces the list is also
+// rebuilt when a sphere has moved (skin - reach)/2, so that it holds every pair within
+// R_i + R_j + reach.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -102,9 +103,9 @@ public:
 
   /// The list with the contacts in its order (none while the skip engine holds them).
   template <class Archive>
-  void save(const state_type& st, Archive& a) const { list_.save(a, st.contacts); }
+  void save(Archive& a, const state_type& st) const { list_.save(a, st.contacts); }
   template <class Archive>
-  void load(state_type& st, Archive& a) { list_.load(a, st.contacts); }
+  void load(Archive& a, state_type& st) { list_.load(a, st.contacts); }
   std::size_t memory_bytes() const { return list_.memory_bytes(); }
 
 private:

@@ -31,7 +31,6 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #include <granular/contact/pair_contact_store.hpp>
@@ -43,7 +42,6 @@ namespace granular {
 template <class History>
 class local_verlet_rows {
 public:
-  static constexpr bool has_history = !std::is_empty_v<History>;
   using pair_id = index_t;
   /// An entry of a row: the pair and the partner (so the pass needs not look the pair up).
   struct row_entry {

@@ -69,18 +69,20 @@ public:
   /// The same on one thread, the contacts laid out anew in the list's order: the entry of pair
   /// (i, j) takes source(i, j), a contact_source (the skip engine hands over its rows' ids).
   template <class Particles, class Bnd, class Source>
-  void rebuild(const Particles& p, const Bnd& b, pair_contact_store<History>& contacts, Source&& source) {
+  void rebuild_laid_out(const Particles& p, const Bnd& b, pair_contact_store<History>& contacts, Source&& source) {
     rebuild_pairs(team<false>{}, p, b);
     old_list_ = pair_list{};
     std::size_t i = 0;
-    contacts.lay_out(list_.pairs(), [&](std::size_t k) {
+    contacts.lay_out(list_.pairs(), [&](std::size_t k) { // k = 0, 1, ...: the row i advances with it
       while (k >= static_cast<std::size_t>(list_.end(i))) ++i;
       return source(static_cast<index_t>(i), list_.partner[k]);
     });
   }
 
-  /// Entry k of the list's row i (its partner is j), or contact_source::none.
+  /// Entry k of the list's row i (its partner is j), or contact_source::none (also for a sphere
+  /// the list does not hold: an empty list before a checkpoint is loaded).
   index_t find(std::size_t i, index_t j) const {
+    if (i >= list_.particles()) return contact_source::none;
     for (index_t k = list_.begin(i); k < list_.end(i); ++k)
       if (list_.partner[k] == j) return k;
     return contact_source::none;
@@ -90,6 +92,8 @@ public:
   /// move to the new numbers, each row sorted again; a pair whose order turns over gets the
   /// reversed history (contact/history.hpp). The next rebuild then carries them as usual.
   void renumber(const std::vector<index_t>& new_of_old, pair_contact_store<History>& contacts) {
+    static_assert(ReversibleHistory<History>, "renumbering turns pairs over: the law's history must say how it reverses "
+                                              "(ReversibleHistory, contact/history.hpp)");
     struct entry {
       index_t i, j, k;
       bool reversed;
@@ -115,7 +119,7 @@ public:
   template <class Archive>
   void save(Archive& a, const pair_contact_store<History>& contacts) const {
     a.put(list_.offset); a.put(list_.partner);
-    contacts.save_entries(a);
+    contacts.save_entries(a, list_.pairs());
     search_.save_state(a);
     a.put(std::uint64_t{builds_});
   }
