@@ -1,7 +1,8 @@
 """dense RUNS_DIR --out DIR: the order and the temperatures of a dense state in LAMMPS and in
 granular's two engines, with errors that respect the correlation between frames.
 
-    PYTHONPATH=build/python /usr/bin/python3 -m granular.study dense /work/runs_dense --out OUT
+    PYTHONPATH=build/python /usr/bin/python3 -m granular.study dense runs/dense --out OUT \
+        [--with-runs docs/lammps-crosscheck/dense_runs.csv]
 
 RUNS_DIR holds <state>/r<k>/<code>/ (benchmarks/lammps_scene/banked_state.py --out, one
 realisation k and one code each): lammps.dump for code lammps, granular_<code>/dump.lammpstrj for
@@ -63,6 +64,13 @@ gap = sum w_s g_s / W, err = 1 / sqrt(W), W = sum w_s, dof by Satterthwaite
 W^2 / sum (w_s^2 / dof_s), and chi2_dof = sum w_s (g_s - gap)^2 / (S - 1) tests whether the S
 states share one gap (p_states, chi-square with S - 1 degrees of freedom: a small p_states says the
 gap depends on the state, and the pooled value is only an average over them).
+
+Runs that no longer have their folders (the dumps of a session's runs are not kept) come back
+through their rows: --with-runs RUNS_CSV adds every run of an earlier runs.csv (the per-run table
+below; docs/lammps-crosscheck/dense_runs.csv is the study's) that RUNS does not hold, as if it had
+been read again; a run in both is taken from its folder. The earlier table must come from the same
+--settle, --block and --until (refused where its runs start before --settle, end after --until, or
+have blocks of another length than the runs read).
 
 Outputs in --out: frames.csv (every frame of every run), runs.csv (per run and observable),
 summary.csv (kind "code": per code; kind "gap": per pair; kind "pooled": per pair, over states),
@@ -549,11 +557,67 @@ def run_table(run, settle, block, until, log):
     return table
 
 
+RUN_KEY = ["state", "code", "realisation"]
+
+
+def earlier_runs(path, codes, unfinished):
+    """The rows of an earlier runs.csv (--with-runs) of the codes read, finished runs only unless
+    unfinished; refuses a file that is not such a table."""
+    try:
+        table = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
+        raise ValueError(f"--with-runs {path}: cannot be read as a runs.csv ({err})") from None
+    missing = [c for c in RUN_KEY + ["observable", "mean", "err", "blocks", "block_s", "t_from", "t_to", "finished"]
+               if c not in table.columns]
+    if missing:
+        raise ValueError(f"--with-runs {path}: not a runs.csv of granular.study dense (no column {', '.join(missing)})")
+    unknown = sorted(set(table["observable"]) - set(OBSERVABLES))
+    if unknown:
+        raise ValueError(f"--with-runs {path}: unknown observable {', '.join(unknown)} (known: {', '.join(OBSERVABLES)})")
+    table["state"] = table["state"].astype(str)
+    table["finished"] = table["finished"].astype(str).str.lower() == "true"
+    keep = table["code"].isin(codes) & (table["finished"] | unfinished)
+    return table[keep]
+
+
+def with_earlier_runs(runs_table, earlier, settle, until, block, path, log=None):
+    """runs_table with the earlier table's runs that it does not hold (a run read again from its
+    folder replaces its earlier rows). The earlier runs must have been cut as these are: frames
+    from --settle on and up to --until, and, for --block SECONDS, blocks of the same length."""
+    if earlier.empty:
+        return runs_table
+    if (earlier["t_from"] < settle - 1e-9).any() or (earlier["t_to"] > until * (1 + 1e-9)).any():
+        raise ValueError(f"--with-runs {path}: its runs start at t = {earlier['t_from'].min():g} s and end at "
+                         f"{earlier['t_to'].max():g} s, outside --settle {settle:g} s ... --until {until:g} s; "
+                         f"analyse again with the options that made it")
+    if block != "auto" and not runs_table.empty:
+        old, new = set(earlier["block_s"].round(9)), set(runs_table["block_s"].round(9))
+        if not old <= new:
+            raise ValueError(f"--with-runs {path}: its blocks of {', '.join(f'{b:g}' for b in sorted(old))} s differ "
+                             f"from the {', '.join(f'{b:g}' for b in sorted(new))} s of the runs read (--block {block:g})")
+    read = set(map(tuple, runs_table[RUN_KEY].itertuples(index=False))) if not runs_table.empty else set()
+    again = earlier[RUN_KEY].apply(tuple, axis=1).isin(read)
+    if log:
+        kept = earlier[~again].drop_duplicates(RUN_KEY)
+        replaced = earlier[again].drop_duplicates(RUN_KEY)
+        print(f"--with-runs {path}: {len(kept)} earlier runs kept, {len(replaced)} replaced by their folders' frames",
+              file=log)
+    return pd.concat([runs_table, earlier[~again]], ignore_index=True) if not runs_table.empty else earlier[~again]
+
+
 def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=math.inf, phase_align=True, log=None,
-            pool=None):
-    """(frames, runs table, summary) of every run under root (module docstring)."""
-    runs = find_runs(root, codes, unfinished)
-    check_pool(pool, {r["state"] for r in runs})  # before the frames are read: a mistyped state fails at once
+            pool=None, with_runs=None):
+    """(frames, runs table, summary) of every run under root (module docstring), with the runs of
+    an earlier runs.csv (with_runs) that root does not hold."""
+    earlier = earlier_runs(with_runs, codes, unfinished) if with_runs else None
+    try:
+        runs = find_runs(root, codes, unfinished)
+    except ValueError:
+        if earlier is None or not os.path.isdir(root):
+            raise
+        runs = []  # every run from the earlier table
+    states = {r["state"] for r in runs} | (set(earlier["state"]) if earlier is not None else set())
+    check_pool(pool, states)  # before the frames are read: a mistyped state fails at once
     frames, rows = [], []
     for run in runs:
         run["omega"] = run["omega"] if phase_align else None
@@ -570,14 +634,17 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
             continue
         frames.append(table)
         rows += values
-    if not rows:
-        raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     runs_table = pd.DataFrame(rows)
+    if earlier is not None:
+        runs_table = with_earlier_runs(runs_table, earlier, settle, until, block, with_runs, log)
+    if runs_table.empty:
+        raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     codes_found = code_rows(runs_table)
     gaps = gap_rows(codes_found)
     check_pool(pool, set(runs_table["state"]))  # a state whose runs were all too short is not read
     summary = pd.DataFrame(codes_found + gaps + pooled_gap_rows(gaps, pool))
-    return pd.concat(frames, ignore_index=True), runs_table, in_table_order(summary)
+    frames = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["state", "code", "realisation", "t"])
+    return frames, runs_table, in_table_order(summary)
 
 
 def check_pool(pool, states):
@@ -635,12 +702,17 @@ def add_arguments(p):
                    help="states whose gaps are pooled (default: every state read; two or more are needed)")
     p.add_argument("--until", type=positive_float, default=math.inf,
                    help="frames after this time are dropped [s] (default: none), e.g. to compare codes over one span")
+    p.add_argument("--with-runs", metavar="RUNS_CSV",
+                   help="also the runs of an earlier runs.csv (e.g. docs/lammps-crosscheck/dense_runs.csv) that RUNS "
+                        "does not hold, made with the same --settle, --block and --until; frames.csv has only the "
+                        "runs read from RUNS")
 
 
 def run(args):
     try:
         frames, runs_table, summary = analyse(args.runs, args.settle, args.block, tuple(args.codes), args.unfinished,
-                                              args.until, args.phase_align, log=sys.stderr, pool=args.pool)
+                                              args.until, args.phase_align, log=sys.stderr, pool=args.pool,
+                                              with_runs=args.with_runs)
     except ValueError as err:
         print(f"granular.study dense: {err}", file=sys.stderr)
         return 2

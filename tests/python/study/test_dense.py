@@ -7,6 +7,7 @@ PYTHONPATH=build/python); without it they are skipped, the rest runs on the sour
 import json
 import math
 import os
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -396,3 +397,63 @@ def test_refusals(tmp_path, study):
     rc, _, err = study("dense", root, "--out", tmp_path / "out", "--until", "2", "--settle", "1.5", "--block", "1")
     assert rc == 2 and "6 frames at t >= --settle 1.5 s (frames up to t = 2 s)" in err  # the step run, cut at 2 s
     assert not (tmp_path / "out").exists()
+
+
+def same_to_the_table_digits(merged, suffix):
+    """Values and errors equal to the six digits of runs.csv: within 1e-5 of each observable's
+    largest code value (a gap between two codes carries the rounding of both)."""
+    scale = merged[merged["kind"] == "code"].groupby("observable")["value"].apply(lambda v: v.abs().max())
+    tol = 1e-5 * merged["observable"].map(scale) + 1e-15
+    return bool(((merged["value"] - merged["value" + suffix]).abs() <= tol).all()
+                and ((merged["err"] - merged["err" + suffix]).abs() <= tol).all())
+
+
+def test_earlier_runs_come_back_through_their_rows(tmp_path, study):
+    needs_core()
+    root = tmp_path / "runs"
+    for k in range(2):
+        for j, code in enumerate(("lammps", "skip")):
+            write_run(str(root), "s", k, code, 30, seed=10 * k + j)
+    args = ("--settle", "0.5", "--block", "0.5")
+    rc, _, err = study("dense", root, "--out", tmp_path / "all", *args)
+    assert rc == 0, err
+    everything = pd.read_csv(tmp_path / "all" / "summary.csv")
+    earlier = tmp_path / "all" / "runs.csv"
+    # the first realisation's folders are gone; its rows stay in the earlier table
+    for code in ("lammps", "skip"):
+        shutil.rmtree(root / "s" / "r0" / code)
+    rc, _, err = study("dense", root, "--out", tmp_path / "again", *args, "--with-runs", earlier)
+    assert rc == 0, err
+    assert "2 earlier runs kept, 2 replaced by their folders' frames" in err
+    again = pd.read_csv(tmp_path / "again" / "summary.csv")
+    key = ["state", "kind", "name", "observable"]
+    merged = everything.merge(again, on=key, suffixes=("", "_again"))
+    assert len(merged) == len(everything) == len(again)
+    assert same_to_the_table_digits(merged, "_again")
+    assert set(pd.read_csv(tmp_path / "again" / "frames.csv")["realisation"]) == {1}
+    # from the table alone, with no run left in the folder
+    for code in ("lammps", "skip"):
+        shutil.rmtree(root / "s" / "r1" / code)
+    rc, _, err = study("dense", root, "--out", tmp_path / "alone", *args, "--with-runs", earlier)
+    assert rc == 0, err
+    alone = pd.read_csv(tmp_path / "alone" / "summary.csv").merge(everything, on=key, suffixes=("", "_all"))
+    assert len(alone) == len(everything) and same_to_the_table_digits(alone, "_all")
+
+
+def test_earlier_runs_cut_otherwise_are_refused(tmp_path, study):
+    needs_core()
+    root = tmp_path / "runs"
+    write_run(str(root), "s", 0, "skip", 30, seed=1)
+    rc, _, err = study("dense", root, "--out", tmp_path / "first", "--settle", "0.5", "--block", "0.5")
+    assert rc == 0, err
+    write_run(str(root), "s", 1, "skip", 30, seed=2)
+    earlier = tmp_path / "first" / "runs.csv"
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "0.5", "--block", "1", "--with-runs", earlier)
+    assert rc == 2 and "blocks of 0.5 s differ from the 1 s" in err
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "1", "--block", "0.5", "--with-runs", earlier)
+    assert rc == 2 and "start at t = 0.6 s" in err and "--settle 1 s" in err
+    (tmp_path / "bad.csv").write_text("state,code\ns,skip\n")
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "bad.csv")
+    assert rc == 2 and "no column realisation" in err
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "none.csv")
+    assert rc == 2 and "none.csv" in err
