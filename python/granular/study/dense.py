@@ -527,7 +527,7 @@ def pooled_markdown(pooled_rows):
 def write_tables(out, frames, runs_table, summary):
     os.makedirs(out, exist_ok=True)
     frames.to_csv(os.path.join(out, "frames.csv"), index=False, float_format="%.9g")
-    runs_table.to_csv(os.path.join(out, "runs.csv"), index=False, float_format="%.6g")
+    runs_table.to_csv(os.path.join(out, "runs.csv"), index=False, float_format="%.9g")  # read back by --with-runs
     summary.to_csv(os.path.join(out, "summary.csv"), index=False, float_format="%.6g")
     text = markdown(summary)
     with open(os.path.join(out, "summary.md"), "w") as f:
