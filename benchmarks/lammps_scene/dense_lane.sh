@@ -9,15 +9,17 @@
 #   e.g. benchmarks/lammps_scene/dense_lane.sh pl0.55_ps0.7_s2:r0:lammps pl0.55_ps0.7_s2:r0:skip
 # Environment: RUNS (default runs/dense), T_RUN (simulated seconds, default 10), DUMP_EVERY
 # (steps between frames, default 250000: 0.1 s at dt = 4e-7 s), NICE (default 10).
-# A job whose folder holds timing.json is finished and skipped; a folder without it is the
-# remnant of a run that was stopped, and is removed before the job starts again (a run is
-# one LAMMPS `run` and cannot be continued). Two lanes side by side fill two cores.
+# A job whose folder holds timing.json is finished and skipped; a job that another lane is
+# running (it holds RUNS/STATE/rK/CODE.lock) is skipped; a folder without timing.json is the
+# remnant of a run that was stopped, and is removed before the job starts again (a run is one
+# LAMMPS `run` and cannot be continued). A job that fails stops the lane; its log is kept as
+# RUNS/STATE/rK/CODE.failed.log. Two lanes side by side fill two cores.
 set -euo pipefail
 runs=${RUNS:-runs/dense}
 t_run=${T_RUN:-10}
 dump_every=${DUMP_EVERY:-250000}
 nice_level=${NICE:-10}
-[[ $# -gt 0 ]] || { sed -n '2,15p' "$0" >&2; exit 2; }
+[[ $# -gt 0 ]] || { sed -n '2,16p' "$0" >&2; exit 2; }
 for job in "$@"; do
   IFS=: read -r state real code <<< "$job"
   if [[ -z "$state" || ! "$real" =~ ^r[0-9]+$ || ! "$code" =~ ^(lammps|step|skip)$ ]]; then
@@ -31,11 +33,23 @@ for job in "$@"; do
     echo "dense_lane: $dir finished; skipped"
     continue
   fi
+  mkdir -p "$(dirname "$dir")"
+  exec 9> "$dir.lock"  # held by this lane and the run it starts, released when both are gone
+  if ! flock -n 9; then
+    echo "dense_lane: $dir is running in another lane; skipped"
+    exec 9>&-
+    continue
+  fi
   rm -rf "$dir"
   mkdir -p "$dir"
   echo "dense_lane: $(date -u +%FT%TZ) start $dir"
-  nice -n "$nice_level" /usr/bin/python3 benchmarks/lammps_scene/banked_state.py "$bank" --out "$dir" \
-    --t-run "$t_run" --realisation "${real#r}" --codes "$code" --dump-every "$dump_every" > "$dir/lane.log" 2>&1 \
-    || { echo "dense_lane: $dir failed; its log: $dir/lane.log" >&2; tail -5 "$dir/lane.log" >&2; exit 1; }
+  if ! nice -n "$nice_level" /usr/bin/python3 benchmarks/lammps_scene/banked_state.py "$bank" --out "$dir" \
+      --t-run "$t_run" --realisation "${real#r}" --codes "$code" --dump-every "$dump_every" > "$dir/lane.log" 2>&1; then
+    cp "$dir/lane.log" "$dir.failed.log"
+    echo "dense_lane: $dir failed; the lane stops; its log: $dir.failed.log" >&2
+    tail -5 "$dir.failed.log" >&2
+    exit 1
+  fi
+  exec 9>&-
   echo "dense_lane: $(date -u +%FT%TZ) done $dir: $(tail -1 "$dir/lane.log")"
 done

@@ -68,9 +68,9 @@ gap depends on the state, and the pooled value is only an average over them).
 Runs that no longer have their folders (the dumps of a session's runs are not kept) come back
 through their rows: --with-runs RUNS_CSV adds every run of an earlier runs.csv (the per-run table
 below; docs/lammps-crosscheck/dense_runs.csv is the study's) that RUNS does not hold, as if it had
-been read again; a run in both is taken from its folder. The earlier table must come from the same
---settle, --block and --until (refused where its runs start before --settle, end after --until, or
-have blocks of another length than the runs read).
+been read again; a run in both is taken from its folder. Every row of runs.csv names the options
+that cut its run (settle, block, until, phase_align), and an earlier run cut otherwise is refused,
+as is a table that holds a run twice or without all its observables.
 
 Outputs in --out: frames.csv (every frame of every run), runs.csv (per run and observable),
 summary.csv (kind "code": per code; kind "gap": per pair; kind "pooled": per pair, over states),
@@ -136,9 +136,10 @@ def run_config(folder, code):
     raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take the time step from")
 
 
-def find_runs(root, codes=CODES, unfinished=False):
+def find_runs(root, codes=CODES, unfinished=False, none_is_error=True):
     """The runs under root/<state>/r<k>/<code>/ that have a dump (finished ones only, unless
-    unfinished): dicts of state, realisation, code, folder, dump, dt, finished."""
+    unfinished): dicts of state, realisation, code, folder, dump, dt, finished. Finding none is
+    an error unless none_is_error is false (the runs then come from an earlier table)."""
     if not os.path.isdir(root):
         raise ValueError(f"runs folder {root!r} does not exist (want RUNS_DIR/<state>/r<k>/<code>/)")
     runs = []
@@ -153,7 +154,7 @@ def find_runs(root, codes=CODES, unfinished=False):
                     dt, omega = run_config(folder, code)
                     runs.append({"state": state, "realisation": int(real[1:]), "code": code, "folder": folder,
                                  "dump": run_dump(folder, code), "dt": dt, "omega": omega, "finished": finished})
-    if not runs:
+    if not runs and none_is_error:
         raise ValueError(f"no {'' if unfinished else 'finished '}run under {root!r} "
                          f"(want <state>/r<k>/<code>/ with code in {', '.join(codes)}"
                          f"{'' if unfinished else ' and its timing.json; --unfinished reads runs still going'})")
@@ -558,43 +559,59 @@ def run_table(run, settle, block, until, log):
 
 
 RUN_KEY = ["state", "code", "realisation"]
+CUT = ["settle", "block", "until", "phase_align"]  # the options that cut a run into blocks, per row of runs.csv
+
+
+def cut_of(settle, block, until, phase_align):
+    """The CUT columns' values of these options (block as its text: 'auto' or seconds)."""
+    return {"settle": float(settle), "block": "auto" if block == "auto" else f"{float(block):g}",
+            "until": float(until), "phase_align": bool(phase_align)}
 
 
 def earlier_runs(path, codes, unfinished):
     """The rows of an earlier runs.csv (--with-runs) of the codes read, finished runs only unless
-    unfinished; refuses a file that is not such a table."""
+    unfinished; refuses a file that is not such a table, or holds a run twice or in part."""
     try:
-        table = pd.read_csv(path)
+        table = pd.read_csv(path, dtype={"state": str, "code": str, "block": str})
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
         raise ValueError(f"--with-runs {path}: cannot be read as a runs.csv ({err})") from None
     missing = [c for c in RUN_KEY + ["observable", "mean", "err", "blocks", "block_s", "t_from", "t_to", "finished"]
-               if c not in table.columns]
+               + CUT if c not in table.columns]
     if missing:
         raise ValueError(f"--with-runs {path}: not a runs.csv of granular.study dense (no column {', '.join(missing)})")
     unknown = sorted(set(table["observable"]) - set(OBSERVABLES))
     if unknown:
         raise ValueError(f"--with-runs {path}: unknown observable {', '.join(unknown)} (known: {', '.join(OBSERVABLES)})")
-    table["state"] = table["state"].astype(str)
-    table["finished"] = table["finished"].astype(str).str.lower() == "true"
+    twice = table[table.duplicated(RUN_KEY + ["observable"])]
+    if not twice.empty:
+        r = twice.iloc[0]
+        raise ValueError(f"--with-runs {path}: run {r['state']} r{r['realisation']} {r['code']} holds "
+                         f"{r['observable']} twice")
+    counts = table.groupby(RUN_KEY)["observable"].count()
+    part = counts[counts != len(OBSERVABLES)]
+    if not part.empty:
+        (state, code, real), n = part.index[0], part.iloc[0]
+        raise ValueError(f"--with-runs {path}: run {state} r{real} {code} holds {n} of the {len(OBSERVABLES)} "
+                         f"observables")
+    for column in ("finished", "phase_align"):
+        table[column] = table[column].astype(str).str.lower() == "true"
     keep = table["code"].isin(codes) & (table["finished"] | unfinished)
     return table[keep]
 
 
-def with_earlier_runs(runs_table, earlier, settle, until, block, path, log=None):
+def with_earlier_runs(runs_table, earlier, cut, path, log=None):
     """runs_table with the earlier table's runs that it does not hold (a run read again from its
-    folder replaces its earlier rows). The earlier runs must have been cut as these are: frames
-    from --settle on and up to --until, and, for --block SECONDS, blocks of the same length."""
+    folder replaces its earlier rows). The earlier runs must have been cut by the same options
+    (the CUT columns equal cut)."""
+    for key, value in cut.items():
+        same = np.isclose(earlier[key], value) if key in ("settle", "until") else earlier[key] == value
+        other = earlier[~same]
+        if not other.empty:
+            r = other.iloc[0]
+            raise ValueError(f"--with-runs {path}: run {r['state']} r{r['realisation']} {r['code']} was cut with "
+                             f"{key} = {r[key]}, here {value}; analyse with the options that made the table")
     if earlier.empty:
         return runs_table
-    if (earlier["t_from"] < settle - 1e-9).any() or (earlier["t_to"] > until * (1 + 1e-9)).any():
-        raise ValueError(f"--with-runs {path}: its runs start at t = {earlier['t_from'].min():g} s and end at "
-                         f"{earlier['t_to'].max():g} s, outside --settle {settle:g} s ... --until {until:g} s; "
-                         f"analyse again with the options that made it")
-    if block != "auto" and not runs_table.empty:
-        old, new = set(earlier["block_s"].round(9)), set(runs_table["block_s"].round(9))
-        if not old <= new:
-            raise ValueError(f"--with-runs {path}: its blocks of {', '.join(f'{b:g}' for b in sorted(old))} s differ "
-                             f"from the {', '.join(f'{b:g}' for b in sorted(new))} s of the runs read (--block {block:g})")
     read = set(map(tuple, runs_table[RUN_KEY].itertuples(index=False))) if not runs_table.empty else set()
     again = earlier[RUN_KEY].apply(tuple, axis=1).isin(read)
     if log:
@@ -610,12 +627,7 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
     """(frames, runs table, summary) of every run under root (module docstring), with the runs of
     an earlier runs.csv (with_runs) that root does not hold."""
     earlier = earlier_runs(with_runs, codes, unfinished) if with_runs else None
-    try:
-        runs = find_runs(root, codes, unfinished)
-    except ValueError:
-        if earlier is None or not os.path.isdir(root):
-            raise
-        runs = []  # every run from the earlier table
+    runs = find_runs(root, codes, unfinished, none_is_error=earlier is None)
     states = {r["state"] for r in runs} | (set(earlier["state"]) if earlier is not None else set())
     check_pool(pool, states)  # before the frames are read: a mistyped state fails at once
     frames, rows = [], []
@@ -634,10 +646,14 @@ def analyse(root, settle=1.0, block=2.0, codes=CODES, unfinished=False, until=ma
             continue
         frames.append(table)
         rows += values
-    runs_table = pd.DataFrame(rows)
+    cut = cut_of(settle, block, until, phase_align)
+    runs_table = pd.DataFrame([{**row, **cut} for row in rows])
     if earlier is not None:
-        runs_table = with_earlier_runs(runs_table, earlier, settle, until, block, with_runs, log)
+        runs_table = with_earlier_runs(runs_table, earlier, cut, with_runs, log)
     if runs_table.empty:
+        if earlier is not None and not runs:
+            raise ValueError(f"no {'' if unfinished else 'finished '}run under {root!r}, and none of code "
+                             f"{', '.join(codes)} in --with-runs {with_runs}")
         raise ValueError(f"no run under {root!r} is long enough yet for --settle {settle:g} s and --block {block}")
     codes_found = code_rows(runs_table)
     gaps = gap_rows(codes_found)

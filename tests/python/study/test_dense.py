@@ -400,8 +400,8 @@ def test_refusals(tmp_path, study):
 
 
 def same_to_the_table_digits(merged, suffix):
-    """Values and errors equal to the six digits of runs.csv: within 1e-5 of each observable's
-    largest code value (a gap between two codes carries the rounding of both)."""
+    """Values and errors equal to the digits of runs.csv: within 1e-5 of each observable's largest
+    code value (a gap between two codes carries the rounding of both)."""
     scale = merged[merged["kind"] == "code"].groupby("observable")["value"].apply(lambda v: v.abs().max())
     tol = 1e-5 * merged["observable"].map(scale) + 1e-15
     return bool(((merged["value"] - merged["value" + suffix]).abs() <= tol).all()
@@ -446,14 +446,52 @@ def test_earlier_runs_cut_otherwise_are_refused(tmp_path, study):
     write_run(str(root), "s", 0, "skip", 30, seed=1)
     rc, _, err = study("dense", root, "--out", tmp_path / "first", "--settle", "0.5", "--block", "0.5")
     assert rc == 0, err
-    write_run(str(root), "s", 1, "skip", 30, seed=2)
     earlier = tmp_path / "first" / "runs.csv"
-    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "0.5", "--block", "1", "--with-runs", earlier)
-    assert rc == 2 and "blocks of 0.5 s differ from the 1 s" in err
-    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "1", "--block", "0.5", "--with-runs", earlier)
-    assert rc == 2 and "start at t = 0.6 s" in err and "--settle 1 s" in err
+    runs = pd.read_csv(earlier)
+    assert set(runs["settle"]) == {0.5} and set(runs["block"].astype(str)) == {"0.5"} and np.isinf(runs["until"]).all()
+    shutil.rmtree(root / "s" / "r0" / "skip")
+    write_run(str(root), "s", 1, "skip", 30, seed=2)
+    cases = {("--settle", "0.5", "--block", "1"): "block = 0.5, here 1",
+             ("--settle", "0.5", "--block", "auto"): "block = 0.5, here auto",
+             ("--settle", "0.4", "--block", "0.5"): "settle = 0.5, here 0.4",  # a later start is refused too
+             ("--settle", "0.5", "--block", "0.5", "--until", "2.5"): "until = inf, here 2.5",
+             ("--settle", "0.5", "--block", "0.5", "--no-phase-align"): "phase_align = True, here False"}
+    for options, message in cases.items():
+        rc, _, err = study("dense", root, "--out", tmp_path / "o", *options, "--with-runs", earlier)
+        assert rc == 2 and "run s r0 skip was cut with " + message in err, (options, err)
+    # from the table alone: the options are checked all the same
+    shutil.rmtree(root / "s" / "r1" / "skip")
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "0.5", "--block", "5", "--with-runs", earlier)
+    assert rc == 2 and "block = 0.5, here 5" in err
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "0.5", "--block", "0.5", "--codes", "lammps",
+                       "--with-runs", earlier)
+    assert rc == 2 and "no finished run under" in err and "none of code lammps in --with-runs" in err
+    # a broken run folder is an error, not a reason to read the table alone
+    broken = write_run(str(root), "s", 2, "skip", 30, seed=3)
+    os.remove(os.path.join(broken, "granular_skip", "config.json"))
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--settle", "0.5", "--block", "0.5", "--with-runs", earlier)
+    assert rc == 2 and "no config.json" in err
+    shutil.rmtree(broken)
+    # tables that are not one run per row group
+    pd.concat([runs, runs]).to_csv(tmp_path / "twice.csv", index=False)
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "twice.csv")
+    assert rc == 2 and "run s r0 skip holds psi6 twice" in err
+    runs[runs["observable"] != "T_z_small"].to_csv(tmp_path / "part.csv", index=False)
+    rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "part.csv")
+    assert rc == 2 and f"run s r0 skip holds {len(dense.OBSERVABLES) - 1} of the {len(dense.OBSERVABLES)}" in err
     (tmp_path / "bad.csv").write_text("state,code\ns,skip\n")
     rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "bad.csv")
     assert rc == 2 and "no column realisation" in err
     rc, _, err = study("dense", root, "--out", tmp_path / "o", "--with-runs", tmp_path / "none.csv")
     assert rc == 2 and "none.csv" in err
+
+
+def test_a_state_named_like_a_number_keeps_its_name(tmp_path, study):
+    needs_core()
+    root = tmp_path / "runs"
+    write_run(str(root), "0.50", 0, "skip", 30, seed=1)
+    args = ("--settle", "0.5", "--block", "0.5")
+    rc, _, err = study("dense", root, "--out", tmp_path / "first", *args)
+    assert rc == 0, err
+    rc, _, err = study("dense", root, "--out", tmp_path / "again", *args, "--with-runs", tmp_path / "first" / "runs.csv")
+    assert rc == 0 and "0 earlier runs kept, 1 replaced" in err
