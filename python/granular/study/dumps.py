@@ -135,6 +135,33 @@ def rdf(args):
     return 0
 
 
+def rdf_tail(args):
+    """How far g(R) stays from 1 at long range: the mean of abs(g - 1) over the bins with
+    --r-from <= R/d_l <= --r-to of each state point's pooled g(R) in the stored
+    <store>/rdf_<series...>_<from>-<to>.csv (written by `rdf`; no run needs to be on disk). A
+    liquid's g(R) returns to 1 within a few diameters; a crystal's lattice peaks keep it away.
+    Writes <store>/rdf_<series...>_<from>-<to>_tail.csv."""
+    base = os.path.join(args.store, f"rdf_{'_'.join(args.series)}_{args.t_from:g}-{args.t_to:g}")
+    if not os.path.exists(base + ".csv"):
+        print(f"granular.study: no {base}.csv (make it with `long rdf` over the same span)", file=sys.stderr)
+        return 1
+    if not args.r_from < args.r_to:
+        print(f"granular.study: --r-from {args.r_from:g} must be below --r-to {args.r_to:g}", file=sys.stderr)
+        return 2
+    g = pd.read_csv(base + ".csv")
+    far = g[(g["r_over_d"] >= args.r_from) & (g["r_over_d"] <= args.r_to)]
+    if far.empty:
+        print(f"granular.study: {base}.csv has no bin in R/d_l {args.r_from:g}-{args.r_to:g}", file=sys.stderr)
+        return 2
+    rows = [{"phi_l": pl, "phi_s": ps, "seeds": int(d["seeds"].iloc[0]), "r_from": args.r_from, "r_to": args.r_to,
+             "bins": len(d), "mean_abs_g_minus_1": float((d["g"] - 1).abs().mean())}
+            for (pl, ps), d in far.groupby(["phi_l", "phi_s"], sort=True)]
+    pd.DataFrame(rows).to_csv(base + "_tail.csv", index=False, float_format="%.6g")
+    print(f"wrote {base}_tail.csv: " + ", ".join(f"({r['phi_l']:g}, {r['phi_s']:g}) {r['mean_abs_g_minus_1']:.3f}"
+                                                for r in rows))
+    return 0
+
+
 def ending_runs(args):
     """runs_covering of the span whose dump ends at --to; names the others."""
     runs = []

@@ -148,17 +148,27 @@ def against_phi_s(fig, axes, titles, t_from, t_to, suptitle, path, legend_size):
     fig.savefig(path, dpi=110)
 
 
+def hard_disc_contact(phi):
+    """g(sigma) of equilibrium hard discs at area fraction phi, Henderson's equation of state
+    (Mol. Phys. 30, 971 (1975)): (1 - 7 phi / 16) / (1 - phi)^2; the reference for the contact
+    peak of the large spheres' g(R) at their phi_l."""
+    return (1 - 7 * phi / 16) / (1 - phi) ** 2
+
+
 def states(args):
     """Per state point (the seeds of a point pooled, pool_states) over the windows inside
-    [--from, --to]. Writes <store>/states_<series...>_<from>-<to>.csv and .png, prints a markdown
-    table."""
+    [--from, --to]. Writes <store>/states_<series...>_<from>-<to>.csv (with the hard-disc contact
+    value at each phi_l) and .png, prints a markdown table."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t_from, t_to = args.t_from, args.t_to
     out_rows = pool_states(args.store, args.series, t_from, t_to)
     base = os.path.join(args.store, f"states_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
-    cols = ["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err", k + "_n")]
+    for r in out_rows:
+        r["g_contact_hard_disc"] = hard_disc_contact(r["phi_l"])
+    cols = (["phi_l", "phi_s", "seeds", "series"] + [c for k in STATE_KEYS for c in (k, k + "_err", k + "_n")]
+            + ["g_contact_hard_disc"])
     write_rows(base + ".csv", cols, out_rows)
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     for phi_l in sorted({r["phi_l"] for r in out_rows}):

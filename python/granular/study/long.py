@@ -9,6 +9,7 @@
     granular.study long compare --series L100 --against seeds --from 5 --to 10
     granular.study long meet --series bidisperse_separated --against bidisperse --from 10 --to 30
     granular.study long rdf|snapshots --series finding2 --from 80 --to 100 --analyse ...
+    granular.study long rdf-tail --series finding2 --from 130 --to 150   # mean abs(g - 1), R/d_l 3-8.3
     granular.study long adopt --series finding2 --from-series seeds --points pl0.55_ps0.6_s1
 """
 
@@ -94,6 +95,12 @@ def add_window_commands(sub):
         if name == "snapshots":
             p.add_argument("--suffix", help="appended to the figures' names (letters, digits, '.', '_', '-')")
         p.set_defaults(func=func)
+    p = sub.add_parser("rdf-tail", help="mean abs(g - 1) at long range of a stored g(R) (no runs needed)")
+    common(p, True)
+    span(p, True)
+    p.add_argument("--r-from", type=nonnegative_float, default=3.0, help="from this R/d_l (default 3)")
+    p.add_argument("--r-to", type=positive_float, default=8.3, help="up to this R/d_l (default 8.3, L/2 at L = 50 mm)")
+    p.set_defaults(func=dumps.rdf_tail)
 
 
 def check(p, args):

@@ -17,6 +17,7 @@ one-size control, judged from a run's dump and series:
 
     python3 -m granular.study regime RUN_DIR [RUN_DIR ...] [--json out.json] [--markdown out.md]
                                     [--plot out.png] [--snapshots out.png] [--pooled-json out.json]
+                                    [--csv out.csv] [--pooled-csv out.csv]
 
 --plot draws, per run, T_h of both species in 1 s means and the rms relative xy displacement of
 the large spheres against time (log-log: a fluid's grows as t^(1/2), a frozen or arrested one's
@@ -29,7 +30,8 @@ rms relative displacement and the collective drift at the end, of their diffusio
 mean square relative displacement, <r^2> = 4 D t + c in two dimensions, over the last three
 quarters of the dumps, the first quarter left out as the transient from the start) and of the contact peak of
 g(R) (the largest g at R/d_l 0.9-1.2 in analysis/rdf.csv, where the run has been analysed);
---pooled-json writes it with each seed's values. --add-results pools in the runs of an earlier
+--pooled-json writes it with each seed's values; --csv and --pooled-csv write both tables' numbers
+as CSV (one row per run and quarter; one per state point and quantity). --add-results pools in the runs of an earlier
 --json output whose folders are gone (kept only as their results): they join both tables and the
 JSON as they were; a run named as one already given is left out with a note. Two runs of one
 state point with the same seed, or ending at different times, are refused (exit status 2).
@@ -235,7 +237,7 @@ def run_quantities(r):
 
 def check_seeds(phi_l, phi_s, rs):
     """Two runs of one seed, or runs ending at different times, are not pooled (ValueError)."""
-    seeds = [r["seed"] for r in rs]
+    seeds = [r["seed"] for r in rs if r.get("seed") is not None]  # None: a result written before seeds were kept
     if len(set(seeds)) != len(seeds):
         raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): two runs of the same seed "
                          f"({', '.join(r['run'] for r in rs)}): check them in separate calls")
@@ -247,22 +249,24 @@ def check_seeds(phi_l, phi_s, rs):
 
 def pooled(results):
     """Per state point, in the order of first appearance: the seeds' runs pooled (module doc).
-    A state point is its (phi_l, phi_s) values, a seed its run's seed (config.json, the "seed" of
+    A state point is its (phi_l, phi_s) values and its start's kick (init_speed), a seed its
+    run's seed (config.json, the "seed" of
     a --json result). Raises ValueError where two runs of a point have the same seed (the same run
     twice, or the same point of two series) or the runs of a point end at different times."""
     if not results:
         return []
     # one row per run; object columns keep each value as the result holds it (an int stays an int in the JSON)
-    runs = pd.DataFrame([{"state_l": float(r["phi_l"]), "state_s": float(r["phi_s"]), "result": r, **run_quantities(r)}
+    runs = pd.DataFrame([{"state_l": float(r["phi_l"]), "state_s": float(r["phi_s"]),
+                          "state_kick": float(r.get("init_speed") or 0.0), "result": r, **run_quantities(r)}
                          for r in results], dtype=object)
     out = []
-    for (phi_l, phi_s), group in runs.groupby(["state_l", "state_s"], sort=False):
+    for (phi_l, phi_s, kick), group in runs.groupby(["state_l", "state_s", "state_kick"], sort=False):
         rs = list(group["result"])
         check_seeds(phi_l, phi_s, rs)
-        row = {"point": f"pl{phi_l:g}_ps{phi_s:g}", "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
+        row = {"point": f"pl{phi_l:g}_ps{phi_s:g}" + (f"_kick{kick:g}" if kick else ""), "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
                "runs": [r["run"] for r in rs], "t_end": sorted({r["t_end"] for r in rs}),
                "verdicts": sorted({r["verdict"] for r in rs})}
-        for k in runs.columns.drop(["state_l", "state_s", "result"]):
+        for k in runs.columns.drop(["state_l", "state_s", "state_kick", "result"]):
             v = list(group[k])
             m, e, n = seed_mean(v)
             row[k] = {"mean": m if n else None, "seed_error": e, "n": n,
@@ -366,11 +370,47 @@ def snapshots(folders, results, path):
     fig.savefig(path, dpi=90)
 
 
+def run_rows(results):
+    """--csv: one row per run and window of T_h (the quarters of the run): the window's T_h and
+    contacts, and the large spheres' rms relative xy displacement and the collective drift at its
+    end [m]; the run's own values (start displacement [m], D [m^2/s], contact peak, T_h balanced
+    over the drive's phase) repeated on each of its rows."""
+    rows = []
+    for r in results:
+        pb = r.get("T_h_phase_balanced") or {}
+        run = {"run": r["run"], "phi_l": r["phi_l"], "phi_s": r["phi_s"], "seed": r.get("seed"),
+               "init_speed": r.get("init_speed"), "N_l": r.get("N_l"), "N_s": r["N_s"], "t_end": r["t_end"],
+               "verdict": r["verdict"], "start_displacement_large": r.get("start_displacement_large"),
+               "D_large": r.get("D_large"), "contact_peak": r.get("contact_peak"),
+               "T_h_large_phase_balanced": pb.get("large"), "T_h_small_phase_balanced": pb.get("small") if r["N_s"] else None}
+        for w, d in zip(r["windows"], r["displacement"][1:]):
+            rows.append({**run, "window_s": w["window"], "T_h_large": w["T_h_large"],
+                         "T_h_small": w["T_h_small"] if r["N_s"] else None,
+                         "contacts_per_particle": w.get("contacts_per_particle"), "t_displacement": d["t"],
+                         "rms_rel_large": d.get("rms_rel_1"), "drift": d.get("drift")})
+    return pd.DataFrame(rows)
+
+
+def pooled_rows(groups):
+    """--pooled-csv: one row per state point and quantity of the pooled table (mean, seed error,
+    seeds with a value), in SI units."""
+    rows = []
+    for g in groups:
+        for key, q in g.items():
+            if isinstance(q, dict) and "mean" in q:
+                rows.append({"point": g["point"], "phi_l": g["phi_l"], "phi_s": g["phi_s"], "seeds": g["seeds"],
+                             "t_end": " ".join(f"{t:g}" for t in g["t_end"]), "verdicts": "; ".join(g["verdicts"]),
+                             "quantity": key, "mean": q["mean"], "seed_error": q["seed_error"], "n": q["n"]})
+    return pd.DataFrame(rows)
+
+
 def add_arguments(ap):
     ap.add_argument("runs", nargs="*", help="run directories (summary.json, series.csv, dump.lammpstrj)")
     ap.add_argument("--json", help="write the full results here")
     ap.add_argument("--markdown", help="write the table here")
     ap.add_argument("--pooled-json", help="write the seeds pooled per state point here")
+    ap.add_argument("--csv", help="write one row per run and quarter of the run here (the tables' numbers, SI units)")
+    ap.add_argument("--pooled-csv", help="write one row per state point and pooled quantity here")
     ap.add_argument("--add-results", metavar="JSON", action="append", default=[],
                     help="also pool the runs of an earlier --json output (runs no longer on disk; repeatable): "
                          "they join the tables, not the plot or the snapshots")
@@ -387,7 +427,7 @@ def run(args):
             print(f"granular.study regime: {folder}: no summary.json (not a finished run)", file=sys.stderr)
             return 2
         results.append(check(folder))
-    need = {"run", "phi_l", "phi_s", "seed", "N_s", "t_end", "windows", "displacement", "verdict"}
+    need = {"run", "phi_l", "phi_s", "N_s", "t_end", "windows", "displacement", "verdict"}  # no seed before it was kept
     for path in args.add_results:
         try:
             earlier = json.load(open(path))
@@ -404,7 +444,8 @@ def run(args):
                 print(f"granular.study regime: --add-results {path}: {r['run']} is already here (a run directory or an "
                       f"earlier file); the earlier one is kept", file=sys.stderr)
                 continue
-            results.append(dict(r, D_large=r.get("D_large", float("nan")), contact_peak=r.get("contact_peak")))
+            results.append(dict(r, seed=r.get("seed"), D_large=r.get("D_large", float("nan")),
+                                contact_peak=r.get("contact_peak")))
             known.add(r["run"])
     try:
         groups = pooled(results)
@@ -427,5 +468,9 @@ def run(args):
         json.dump(slim, open(args.json, "w"), indent=1, default=lambda x: x.tolist())
     if args.pooled_json:
         json.dump(groups, open(args.pooled_json, "w"), indent=1)
+    if args.csv:
+        run_rows(results).to_csv(args.csv, index=False, float_format="%.9g")
+    if args.pooled_csv:
+        pooled_rows(groups).to_csv(args.pooled_csv, index=False, float_format="%.9g")
     return 0
 

@@ -1,7 +1,9 @@
-"""long states, compare, meet, table, plot on synthetic banked windows."""
+"""long states, compare, meet, table, plot on synthetic banked windows; rdf-tail on a synthetic g(R)."""
 import math
 import os
 
+import numpy as np
+import pandas as pd
 import pytest
 
 from conftest import constant_run, read_rows, write_windows
@@ -145,3 +147,22 @@ def test_plot_and_plot_against(tmp_path, study):
     assert rc == 0 and os.path.getsize(os.path.join(store, "seeds", "windows_vs_other.png")) > 0
     rc, _, err = study("long", "plot", "--series", "seeds", "--against", "nosuch", "--store", store)
     assert rc == 1 and "no banked windows of nosuch" in err
+
+
+def test_rdf_tail_is_the_mean_deviation_from_one_at_long_range(tmp_path, study):
+    """A liquid-like g = 1 + 0.1 cos(2 pi R) averages abs(g - 1) to 2 (0.1) / pi over whole
+    periods; a flat g = 1.3 gives 0.3; bins outside the range do not count."""
+    r = np.arange(0.01, 10, 0.02)
+    rows = [pd.DataFrame({"phi_l": 0.55, "phi_s": ps, "seeds": 3, "r_over_d": r, "g": g, "g_err": 0.0})
+            for ps, g in ((0.6, 1 + 0.1 * np.cos(2 * np.pi * r)), (0.7, np.where(r < 3, 5.0, 1.3)))]
+    pd.concat(rows).to_csv(tmp_path / "rdf_s_10-20.csv", index=False)
+    args = ("long", "rdf-tail", "--series", "s", "--store", tmp_path, "--from", "10", "--to", "20")
+    rc, out, err = study(*args, "--r-from", "3", "--r-to", "8")
+    assert rc == 0, err
+    tail = pd.read_csv(tmp_path / "rdf_s_10-20_tail.csv").set_index("phi_s")
+    assert tail.loc[0.6, "mean_abs_g_minus_1"] == pytest.approx(0.2 / np.pi, rel=0.01)
+    assert tail.loc[0.7, "mean_abs_g_minus_1"] == pytest.approx(0.3) and tail.loc[0.7, "bins"] == 250
+    rc, _, err = study(*args, "--r-from", "8", "--r-to", "3")
+    assert rc == 2 and "--r-from 8 must be below --r-to 3" in err
+    rc, _, err = study("long", "rdf-tail", "--series", "t", "--store", tmp_path, "--from", "10", "--to", "20")
+    assert rc == 1 and "rdf_t_10-20.csv" in err

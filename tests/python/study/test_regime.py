@@ -1,6 +1,7 @@
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from granular.study import regime
@@ -58,3 +59,28 @@ def test_pooled_from_earlier_results_alone(tmp_path, study):
     rc, out, _ = study("regime", "--add-results", path, "--pooled-json", tmp_path / "p.json")
     (g,) = json.loads((tmp_path / "p.json").read_text())
     assert rc == 0 and "Seeds pooled" in out and g["seeds"] == 2 and g["runs"] == ["a", "b"]
+
+
+def test_tables_as_csv_from_earlier_results(tmp_path, study):
+    a, b = result("a", 0.2, 0.8, 1, 0.1), result("b", 0.2, 0.8, 2, 0.3)
+    for r, rel in ((a, 0.1), (b, 0.2)):  # two quarters each; displacement[0] is the first frame
+        r["windows"] = [{"window": "1-5", "T_h_large": 1e-3, "T_h_small": 0.0}, {"window": "5-10", "T_h_large": 2e-3,
+                                                                             "T_h_small": 0.0}]
+        r["displacement"] = [{"t": 1.0, "drift": 0.0, "rms_rel_1": 0.0}, {"t": 5.0, "drift": 0.05, "rms_rel_1": rel / 2},
+                             {"t": 10.0, "drift": r["displacement"][0]["drift"], "rms_rel_1": rel}]
+    kicked = dict(result("k", 0.2, 0.8, None, 0.7), init_speed=0.2)  # written before seeds were kept
+    del kicked["seed"]
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps([a, b, kicked]))
+    rc, _, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv", "--pooled-csv", tmp_path / "p.csv")
+    assert rc == 0, err
+    runs = pd.read_csv(tmp_path / "runs.csv")
+    assert list(runs["run"]) == ["a", "a", "b", "b"]  # the kicked run has one window and no displacement after it
+    assert list(runs["T_h_large"]) == [1e-3, 2e-3, 1e-3, 2e-3] and list(runs["rms_rel_large"]) == [0.05, 0.1, 0.1, 0.2]
+    assert list(runs["t_displacement"]) == [5.0, 10.0, 5.0, 10.0]
+    pooled = pd.read_csv(tmp_path / "p.csv").set_index(["point", "quantity"])
+    assert pooled.loc[("pl0.2_ps0.8", "rms_rel_large_end"), "mean"] == pytest.approx(0.15)
+    assert pooled.loc[("pl0.2_ps0.8", "rms_rel_large_end"), "seed_error"] == pytest.approx(0.05)
+    assert pooled.loc[("pl0.2_ps0.8", "drift_end"), "n"] == 2
+    # the kicked start is a point of its own, not a third seed of the first
+    assert pooled.loc[("pl0.2_ps0.8_kick0.2", "drift_end"), "mean"] == pytest.approx(0.7)
