@@ -237,7 +237,10 @@ def run_quantities(r):
 
 def check_seeds(phi_l, phi_s, rs):
     """Two runs of one seed, or runs ending at different times, are not pooled (ValueError)."""
-    seeds = [r["seed"] for r in rs if r.get("seed") is not None]  # None: a result written before seeds were kept
+    if len(rs) > 1 and any(r.get("seed") is None for r in rs):  # a result written before seeds were kept
+        raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): {len(rs)} runs ({', '.join(r['run'] for r in rs)}), "
+                         f"not all with a seed: they cannot be told apart as seeds")
+    seeds = [r["seed"] for r in rs]
     if len(set(seeds)) != len(seeds):
         raise ValueError(f"state point ({phi_l:g}, {phi_s:g}): two runs of the same seed "
                          f"({', '.join(r['run'] for r in rs)}): check them in separate calls")
@@ -263,7 +266,8 @@ def pooled(results):
     for (phi_l, phi_s, kick), group in runs.groupby(["state_l", "state_s", "state_kick"], sort=False):
         rs = list(group["result"])
         check_seeds(phi_l, phi_s, rs)
-        row = {"point": f"pl{phi_l:g}_ps{phi_s:g}" + (f"_kick{kick:g}" if kick else ""), "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
+        row = {"point": f"pl{phi_l:g}_ps{phi_s:g}" + (f"_kick{kick:g}" if kick else ""), "init_speed": kick,
+               "phi_l": rs[0]["phi_l"], "phi_s": rs[0]["phi_s"], "seeds": len(rs),
                "runs": [r["run"] for r in rs], "t_end": sorted({r["t_end"] for r in rs}),
                "verdicts": sorted({r["verdict"] for r in rs})}
         for k in runs.columns.drop(["state_l", "state_s", "state_kick", "result"]):
@@ -294,7 +298,8 @@ def pooled_markdown(rows):
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         n = r["seeds"]
-        out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}) | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
+        kick = f", kick {r['init_speed']:g} m/s" if r.get("init_speed") else ""
+        out.append(f"| ({r['phi_l']:g}, {r['phi_s']:g}){kick} | {r['seeds']} | {', '.join(f'{t:g}' for t in r['t_end'])} | "
                    f"{fmt(r['T_h_large'], n)} | {fmt(r['T_h_small'], n)} | {fmt(r['T_h_large_phase_balanced'], n)} | "
                    f"{fmt(r['rms_rel_large_end'], n, 1e3)} | "
                    f"{fmt(r['drift_end'], n, 1e3)} | {fmt(r['D_large'], n, 1.0, '.2g')} | {fmt(r['contact_peak'], n)} | "
@@ -372,7 +377,7 @@ def snapshots(folders, results, path):
 
 def run_rows(results):
     """--csv: one row per run and window of T_h (the quarters of the run): the window's T_h and
-    contacts, and the large spheres' rms relative xy displacement and the collective drift at its
+    contacts, and each species' rms relative xy displacement and the collective drift at its
     end [m]; the run's own values (start displacement [m], D [m^2/s], contact peak, T_h balanced
     over the drive's phase) repeated on each of its rows."""
     rows = []
@@ -383,11 +388,15 @@ def run_rows(results):
                "verdict": r["verdict"], "start_displacement_large": r.get("start_displacement_large"),
                "D_large": r.get("D_large"), "contact_peak": r.get("contact_peak"),
                "T_h_large_phase_balanced": pb.get("large"), "T_h_small_phase_balanced": pb.get("small") if r["N_s"] else None}
+        if len(r["displacement"]) != len(r["windows"]) + 1:
+            raise ValueError(f"{r['run']}: {len(r['windows'])} windows of T_h but {len(r['displacement'])} "
+                             f"displacements (want the first frame and one at the end of each window)")
         for w, d in zip(r["windows"], r["displacement"][1:]):
             rows.append({**run, "window_s": w["window"], "T_h_large": w["T_h_large"],
                          "T_h_small": w["T_h_small"] if r["N_s"] else None,
-                         "contacts_per_particle": w.get("contacts_per_particle"), "t_displacement": d["t"],
-                         "rms_rel_large": d.get("rms_rel_1"), "drift": d.get("drift")})
+                         "contacts_per_particle": w.get("contacts_per_particle"), "t_displacement": d.get("t"),
+                         "rms_rel_large": d.get("rms_rel_1"), "rms_rel_small": d.get("rms_rel_2") if r["N_s"] else None,
+                         "drift": d.get("drift")})
     return pd.DataFrame(rows)
 
 
@@ -398,7 +407,8 @@ def pooled_rows(groups):
     for g in groups:
         for key, q in g.items():
             if isinstance(q, dict) and "mean" in q:
-                rows.append({"point": g["point"], "phi_l": g["phi_l"], "phi_s": g["phi_s"], "seeds": g["seeds"],
+                rows.append({"point": g["point"], "phi_l": g["phi_l"], "phi_s": g["phi_s"],
+                             "init_speed": g["init_speed"], "seeds": g["seeds"],
                              "t_end": " ".join(f"{t:g}" for t in g["t_end"]), "verdicts": "; ".join(g["verdicts"]),
                              "quantity": key, "mean": q["mean"], "seed_error": q["seed_error"], "n": q["n"]})
     return pd.DataFrame(rows)
@@ -469,7 +479,12 @@ def run(args):
     if args.pooled_json:
         json.dump(groups, open(args.pooled_json, "w"), indent=1)
     if args.csv:
-        run_rows(results).to_csv(args.csv, index=False, float_format="%.9g")
+        try:
+            table = run_rows(results)
+        except ValueError as e:
+            print(f"granular.study regime: {e}", file=sys.stderr)
+            return 2
+        table.to_csv(args.csv, index=False, float_format="%.9g")
     if args.pooled_csv:
         pooled_rows(groups).to_csv(args.pooled_csv, index=False, float_format="%.9g")
     return 0

@@ -61,26 +61,47 @@ def test_pooled_from_earlier_results_alone(tmp_path, study):
     assert rc == 0 and "Seeds pooled" in out and g["seeds"] == 2 and g["runs"] == ["a", "b"]
 
 
+def quartered(r, rel, drift):
+    """r with two windows of T_h and a displacement at the first frame and at each window's end."""
+    r["windows"] = [{"window": "1-5", "T_h_large": 1e-3, "T_h_small": 0.0},
+                    {"window": "5-10", "T_h_large": 2e-3, "T_h_small": 0.0}]
+    r["displacement"] = [{"t": 1.0, "drift": 0.0, "rms_rel_1": 0.0}, {"t": 5.0, "drift": drift / 2, "rms_rel_1": rel / 2},
+                         {"t": 10.0, "drift": drift, "rms_rel_1": rel}]
+    return r
+
+
 def test_tables_as_csv_from_earlier_results(tmp_path, study):
-    a, b = result("a", 0.2, 0.8, 1, 0.1), result("b", 0.2, 0.8, 2, 0.3)
-    for r, rel in ((a, 0.1), (b, 0.2)):  # two quarters each; displacement[0] is the first frame
-        r["windows"] = [{"window": "1-5", "T_h_large": 1e-3, "T_h_small": 0.0}, {"window": "5-10", "T_h_large": 2e-3,
-                                                                             "T_h_small": 0.0}]
-        r["displacement"] = [{"t": 1.0, "drift": 0.0, "rms_rel_1": 0.0}, {"t": 5.0, "drift": 0.05, "rms_rel_1": rel / 2},
-                             {"t": 10.0, "drift": r["displacement"][0]["drift"], "rms_rel_1": rel}]
-    kicked = dict(result("k", 0.2, 0.8, None, 0.7), init_speed=0.2)  # written before seeds were kept
+    a, b = quartered(result("a", 0.2, 0.8, 1, 0), 0.1, 0.1), quartered(result("b", 0.2, 0.8, 2, 0), 0.2, 0.3)
+    kicked = dict(quartered(result("k", 0.2, 0.8, None, 0), 0.4, 0.7), init_speed=0.2)  # written before seeds were kept
     del kicked["seed"]
     path = tmp_path / "r.json"
     path.write_text(json.dumps([a, b, kicked]))
-    rc, _, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv", "--pooled-csv", tmp_path / "p.csv")
+    rc, out, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv", "--pooled-csv", tmp_path / "p.csv")
     assert rc == 0, err
     runs = pd.read_csv(tmp_path / "runs.csv")
-    assert list(runs["run"]) == ["a", "a", "b", "b"]  # the kicked run has one window and no displacement after it
-    assert list(runs["T_h_large"]) == [1e-3, 2e-3, 1e-3, 2e-3] and list(runs["rms_rel_large"]) == [0.05, 0.1, 0.1, 0.2]
-    assert list(runs["t_displacement"]) == [5.0, 10.0, 5.0, 10.0]
+    assert list(runs["run"]) == ["a", "a", "b", "b", "k", "k"]
+    assert list(runs["T_h_large"][:4]) == [1e-3, 2e-3, 1e-3, 2e-3] and list(runs["rms_rel_large"][:4]) == [0.05, 0.1, 0.1, 0.2]
+    assert list(runs["t_displacement"][:4]) == [5.0, 10.0, 5.0, 10.0]
     pooled = pd.read_csv(tmp_path / "p.csv").set_index(["point", "quantity"])
     assert pooled.loc[("pl0.2_ps0.8", "rms_rel_large_end"), "mean"] == pytest.approx(0.15)
     assert pooled.loc[("pl0.2_ps0.8", "rms_rel_large_end"), "seed_error"] == pytest.approx(0.05)
     assert pooled.loc[("pl0.2_ps0.8", "drift_end"), "n"] == 2
     # the kicked start is a point of its own, not a third seed of the first
     assert pooled.loc[("pl0.2_ps0.8_kick0.2", "drift_end"), "mean"] == pytest.approx(0.7)
+    assert pooled.loc[("pl0.2_ps0.8_kick0.2", "drift_end"), "init_speed"] == 0.2
+    assert "| (0.2, 0.8), kick 0.2 m/s | 1 |" in out and "| (0.2, 0.8) | 2 |" in out  # the kick in the label
+
+
+def test_tables_refuse_what_cannot_be_told_apart(tmp_path, study):
+    short = result("s", 0.2, 0.8, 1, 0.1)  # one window, but no displacement at its end
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps([short]))
+    rc, _, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv")
+    assert rc == 2 and "s: 1 windows of T_h but 1 displacements" in err
+    unseeded = [quartered(result(name, 0.2, 0.8, None, 0), 0.1, 0.1) for name in ("u", "u_again")]
+    for r in unseeded:
+        del r["seed"]
+    path = tmp_path / "unseeded.json"
+    path.write_text(json.dumps(unseeded))
+    rc, _, err = study("regime", "--add-results", path)
+    assert rc == 2 and "2 runs (u, u_again), not all with a seed" in err
