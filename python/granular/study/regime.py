@@ -457,8 +457,9 @@ def run(args):
             results.append(dict(r, seed=r.get("seed"), D_large=r.get("D_large", float("nan")),
                                 contact_peak=r.get("contact_peak")))
             known.add(r["run"])
-    try:
+    try:  # every refusal before the first output is written
         groups = pooled(results)
+        run_table = run_rows(results) if args.csv else None
     except ValueError as e:
         print(f"granular.study regime: {e}", file=sys.stderr)
         return 2
@@ -479,12 +480,7 @@ def run(args):
     if args.pooled_json:
         json.dump(groups, open(args.pooled_json, "w"), indent=1)
     if args.csv:
-        try:
-            table = run_rows(results)
-        except ValueError as e:
-            print(f"granular.study regime: {e}", file=sys.stderr)
-            return 2
-        table.to_csv(args.csv, index=False, float_format="%.9g")
+        run_table.to_csv(args.csv, index=False, float_format="%.9g")
     if args.pooled_csv:
         pooled_rows(groups).to_csv(args.pooled_csv, index=False, float_format="%.9g")
     return 0

@@ -96,8 +96,9 @@ def test_tables_refuse_what_cannot_be_told_apart(tmp_path, study):
     short = result("s", 0.2, 0.8, 1, 0.1)  # one window, but no displacement at its end
     path = tmp_path / "short.json"
     path.write_text(json.dumps([short]))
-    rc, _, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv")
+    rc, _, err = study("regime", "--add-results", path, "--csv", tmp_path / "runs.csv", "--json", tmp_path / "r.json")
     assert rc == 2 and "s: 1 windows of T_h but 1 displacements" in err
+    assert not (tmp_path / "r.json").exists()  # refused before any output is written
     unseeded = [quartered(result(name, 0.2, 0.8, None, 0), 0.1, 0.1) for name in ("u", "u_again")]
     for r in unseeded:
         del r["seed"]
