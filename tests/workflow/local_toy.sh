@@ -200,7 +200,7 @@ unset SM_EXTRA
 check "[ $rc -ne 0 ] && grep -q 'Start it from the repository root' '$T/inside.out' && [ ! -e '$SRC/workflow/runs' ]" \
   "a start inside workflow/ was not refused (rc $rc): $(tail -3 "$T/inside.out")"
 
-# 6. Runs longer than a session (granular.study long, docs/workflow.md): a longer t_end extends
+# 6. Runs longer than a sitting (granular.study long, docs/workflow.md): a longer t_end extends
 #    a finished point (resumed, not restarted); the bank takes its windows and its state; restored
 #    into another work directory without its outputs, a still longer t_end continues it with
 #    fresh outputs, and the frames it writes are exactly those of one uninterrupted run.

@@ -6,7 +6,7 @@
 # banked checkpoint (config.json's free_flight_switches records the step).
 #
 # No session can run 100 s of these points (about 3 core-hours per point), so the runs go on from
-# session to session (docs/workflow.md, "Runs longer than a session"): each session restores the
+# session to session (docs/workflow.md, "Runs longer than a sitting"): each session restores the
 # banked states (granular.study long restore --series finding2), raises t_end below by what its
 # budget allows, runs `snakemake -c2 all_finding2`, and banks the windows and states again
 # (granular.study long bank). t_end here is how far the runs have been asked to go so far.
