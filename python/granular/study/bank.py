@@ -108,7 +108,7 @@ def bank_windows(folder, point, args, rows, have, state):
     """Analyses the run's windows [k W, (k + 1) W) that lie wholly in its dump (from the start of
     its outputs and t_sample on, up to its checkpoint) and are not yet banked; appends them to rows."""
     dt = state.dt
-    todo = [(k * args.window, (k + 1) * args.window) for k in whole_windows(state.dump_from, state.reach, args.window)
+    todo = [(k * args.window, (k + 1) * args.window) for k in whole_windows(state.begins, state.reach, args.window)
             if (point, round(k * args.window, 6)) not in have]
     dump = os.path.join(folder, "dump.lammpstrj")
     if not todo or not os.path.exists(dump):

@@ -6,6 +6,7 @@ import csv
 import os
 import re
 import sys
+import textwrap
 
 import numpy as np
 import pandas as pd
@@ -44,7 +45,7 @@ def covering_run(args, series, point, t_from, t_to, states):
     state = run_state(folder)
     if state is None or not os.path.exists(os.path.join(folder, "dump.lammpstrj")):
         return None
-    if state.dump_from > t_from + 1e-9 or state.reach < t_to - 1e-9:
+    if state.begins > t_from + 1e-9 or state.reach < t_to - 1e-9:
         print(f"{series}/{point}: its dump covers {state.dump_from:g}-{state.time:g} s, not {t_from:g}-{t_to:g} s; left out")
         return None
     return Covering(*where, series, point, folder, state, None)
@@ -119,6 +120,7 @@ def rdf(args):
     if not curves:
         print(f"granular.study: no run of {', '.join(args.series)} under {args.runs} covers {t_from:g}-{t_to:g} s", file=sys.stderr)
         return 1
+    os.makedirs(args.store, exist_ok=True)
     base = os.path.join(args.store, f"rdf_{'_'.join(args.series)}_{t_from:g}-{t_to:g}")
     pooled = {}
     with open(base + ".csv", "w", newline="") as f:
@@ -217,10 +219,12 @@ def snapshots(args):
         ax.set_ylabel("")
     paths = {"snapshots": os.path.join(args.store, f"snapshots_{tag}_{t_to:g}s.png"),
              "sk_maps": os.path.join(args.store, f"sk_maps_{tag}_{t_from:g}-{t_to:g}s.png")}
+    os.makedirs(args.store, exist_ok=True)
     for kind, path in paths.items():
         fig = figs[kind][0]
-        fig.suptitle(f"{', '.join(args.series)}: " + (f"last frame, t = {t_to:g} s" if kind == "snapshots" else
-                     f"S(k) of the large spheres over {t_from:g}-{t_to:g} s (log colour, k d_l in [-12, 12])"), fontsize=10)
+        title = f"{', '.join(args.series)}: " + (f"last frame, t = {t_to:g} s" if kind == "snapshots" else
+                 f"S(k) of the large spheres over {t_from:g}-{t_to:g} s (log colour, k d_l in [-12, 12])")
+        fig.suptitle(textwrap.fill(title, 34 * len(states_)), fontsize=10)  # one column holds about 34 characters
         fig.tight_layout()
         fig.savefig(path, dpi=90)
         plt.close(fig)

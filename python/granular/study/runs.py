@@ -47,6 +47,14 @@ class RunState(collections.namedtuple("RunState", "steps time dt outputs_from t_
         return max(self.outputs_from, self.t_sample)
 
     @property
+    def begins(self):
+        """Where the dump starts, for comparing with times in seconds: a run banked at t holds the
+        step nearest to t, up to half a step after it (at dt = 3.7185e-7 s, 45 s is step
+        121016539, at 45.000000027 s), and a continuation's dump starts there. Half a step is
+        taken off, as `reach` adds it: a run continued from 45 s holds the window 45-46 s."""
+        return self.dump_from - 0.5 * self.dt
+
+    @property
     def reach(self):
         """The time the run has reached, for comparing with times in seconds: a run of t_end
         takes round(t_end / dt) steps, so where dt does not divide t_end (--dt auto) it ends up to

@@ -18,6 +18,20 @@ def test_a_run_whose_dt_does_not_divide_t_end_reaches_t_end():
     assert list(whole_windows(mid.dump_from, mid.reach, 1.0)) == list(range(1, 9))
 
 
+def test_a_run_continued_from_the_step_nearest_a_whole_second_holds_that_window():
+    # the bank of 45 s at dt = 3.7185e-7 s is step 121016539, at 45.000000027 s: the continuation's
+    # dump starts there and holds 45-46 s (the step nearest 45 s is the window's first frame)
+    dt = 3.7185e-7
+    banked = round(45 / dt)
+    assert banked * dt > 45
+    steps = round(47 / dt)
+    s = runs.RunState(steps, steps * dt, dt, banked * dt, 1.0)
+    from granular.study.windows import whole_windows
+    assert list(whole_windows(s.begins, s.reach, 1.0)) == [45, 46]
+    later = runs.RunState(steps, steps * dt, dt, (banked + 1) * dt, 1.0)  # one step after it: 45-46 s is not whole
+    assert list(whole_windows(later.begins, later.reach, 1.0)) == [46]
+
+
 def test_state_point_and_seed_come_from_config_json(tmp_path):
     # the folder's name says another point and seed: the config is what counts
     folder = write_run(str(tmp_path / "pl0.2_ps0.8_s1"), 0.55, 0.45, 151, steps=250000, dt=4e-7)
