@@ -17,6 +17,7 @@ GROUPS = {
     "convention": ("convention", "the convention series against the ratio-3 rows of results.csv"),
     "ring": ("ring", "angular harmonics of S(k) on its first ring per species (m-fold symmetry) against a random null"),
     "dense": ("dense", "a dense state in LAMMPS and both engines: Psi6, contacts, temperatures, block errors, gaps"),
+    "dense-micro": ("dense_micro", "a dense state in LAMMPS and granular: heights, wall contacts, overlaps, vz flatness"),
 }
 
 
