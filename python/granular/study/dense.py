@@ -125,15 +125,20 @@ def run_dump(folder, code):
     return os.path.join(folder, "lammps.dump" if code == "lammps" else os.path.join(f"granular_{code}", "dump.lammpstrj"))
 
 
-def run_config(folder, code):
-    """The run's time step [s] and drive frequency Omega [rad/s] (None where not recorded): from
-    its own config.json (granular) or the bank's (LAMMPS runs the bank's dt and drive)."""
+def run_config_json(folder, code, what="the time step"):
+    """The config.json that holds a run's options: its own (granular) or the bank's (LAMMPS runs
+    the bank's dt and drive); `what` names what was wanted from it in the refusal."""
     for rel in ([] if code == "lammps" else [f"granular_{code}"]) + ["bank"]:
         path = os.path.join(folder, rel, "config.json")
         if os.path.exists(path):
-            config = load_json(path)
-            return float(config["dt"]), (float(config["omega"]) if "omega" in config else None)
-    raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take the time step from")
+            return load_json(path)
+    raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take {what} from")
+
+
+def run_config(folder, code):
+    """The run's time step [s] and drive frequency Omega [rad/s] (None where not recorded)."""
+    config = run_config_json(folder, code)
+    return float(config["dt"]), (float(config["omega"]) if "omega" in config else None)
 
 
 def find_runs(root, codes=CODES, unfinished=False, none_is_error=True):

@@ -16,7 +16,7 @@ Per frame (t = step dt):
   flatness_vz_<sp> <(vz - <vz>)^4> / <(vz - <vz>)^2>^2 over sp (3 for a Gaussian)
   ss_contacts      small-small contacts per small sphere, 2 n_ss / N_s
   overlap_<kind>   mean overlap R_i + R_j - |r_ij| of the pair contacts of kind ll, ls, ss [m]
-                   (contacts as in `dense`: observables.contact_pairs)
+                   (contacts as in `dense`: observables.contacts)
 
 Per run: the mean over the frames with t >= --settle (default 1 s). Per state and observable:
 each code's mean over its runs with the standard error of their scatter (K - 1 degrees of
@@ -37,8 +37,7 @@ import numpy as np
 import pandas as pd
 
 from . import dense
-from .observables import contact_pairs
-from .runs import load_json
+from .observables import contacts
 from .stats import exact_mean, standard_error
 
 SPECIES = dense.SPECIES
@@ -59,13 +58,8 @@ def unit(key):
 
 def wall_config(run):
     """(A, Omega, H) of a run: its own config.json (granular) or the bank's (LAMMPS)."""
-    code, folder = run["code"], run["folder"]
-    for rel in ([] if code == "lammps" else [f"granular_{code}"]) + ["bank"]:
-        path = os.path.join(folder, rel, "config.json")
-        if os.path.exists(path):
-            c = load_json(path)
-            return float(c["amplitude"]), float(c["omega"]), float(c["H"])
-    raise ValueError(f"{folder}: no config.json (in granular_{code}/ or bank/) to take the wall from")
+    c = dense.run_config_json(run["folder"], run["code"], "the wall")
+    return float(c["amplitude"]), float(c["omega"]), float(c["H"])
 
 
 def frame_micro(columns, box, t, amplitude, omega, height):
@@ -88,12 +82,9 @@ def frame_micro(columns, box, t, amplitude, omega, height):
         out[f"flatness_vz_{name}"] = float(np.mean(dv ** 4) / m2 ** 2) if m2 > 0 else math.nan
     (xlo, _), (ylo, _) = box[0], box[1]
     sides = dense.box_sides(box)
-    x, y = columns["x"] - xlo, columns["y"] - ylo
-    pairs = contact_pairs(x, y, z, r, sides)
+    pairs, distance = contacts(columns["x"] - xlo, columns["y"] - ylo, z, r, sides)
     i, j = pairs[:, 0], pairs[:, 1]
-    d = np.column_stack([x[i] - x[j], y[i] - y[j], z[i] - z[j]])
-    d[:, :2] -= np.array(sides) * np.round(d[:, :2] / np.array(sides))
-    overlap = r[i] + r[j] - np.sqrt((d * d).sum(axis=1))
+    overlap = r[i] + r[j] - distance
     kind = types[i] + types[j]
     n_small = int(np.count_nonzero(types == 2))
     out["ss_contacts"] = 2.0 * np.count_nonzero(kind == 4) / n_small if n_small else math.nan

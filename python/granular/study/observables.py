@@ -16,11 +16,17 @@ def temperatures(vx, vy, vz):
 def contact_pairs(x, y, z, radius, box):
     """Index pairs (i, j), i < j, of the spheres in contact, |r_ij| < R_i + R_j, with x and y
     periodic of sides box = (Lx, Ly) (minimum image) and z not periodic. An (n, 2) integer array."""
+    return contacts(x, y, z, radius, box)[0]
+
+
+def contacts(x, y, z, radius, box):
+    """(pairs, distances) of the spheres in contact: the pairs of contact_pairs and their centre
+    distances |r_ij| (minimum image in x and y)."""
     from scipy.spatial import cKDTree
 
     radius = np.asarray(radius, dtype=float)
     if len(radius) < 2:
-        return np.empty((0, 2), dtype=np.intp)
+        return np.empty((0, 2), dtype=np.intp), np.empty(0)
     sides = np.array(box[:2], dtype=float)
     pos = np.column_stack([np.mod(x, sides[0]), np.mod(y, sides[1]), np.asarray(z, dtype=float)])
     for a in (0, 1):
@@ -32,5 +38,6 @@ def contact_pairs(x, y, z, radius, box):
     pairs = tree.query_pairs(reach, output_type="ndarray")
     d = pos[pairs[:, 0]] - pos[pairs[:, 1]]
     d[:, :2] -= sides * np.round(d[:, :2] / sides)
-    touching = np.sqrt((d * d).sum(axis=1)) < radius[pairs[:, 0]] + radius[pairs[:, 1]]
-    return pairs[touching]
+    distance = np.sqrt((d * d).sum(axis=1))
+    touching = distance < radius[pairs[:, 0]] + radius[pairs[:, 1]]
+    return pairs[touching], distance[touching]

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from granular.study import dense_micro
+from granular.study import dense, dense_micro
 from test_dense import R_LARGE, R_SMALL, frame, write_dump
 
 A, OMEGA, H = 3.1e-4, 890.0, 3.5e-3
@@ -58,7 +58,6 @@ def write_run(root, state, k, code, shift, seed, n_frames=20, dt=4e-7, every=250
         z = np.r_[np.full(16, z_lo + R_LARGE - 1e-9), z_lo + 1.5e-3 + shift + rng.normal(0, 1e-4, 30)]
         xyz = np.column_stack([np.r_[large[:, 0], small[:, 0]], np.r_[large[:, 1], small[:, 1]], z])
         frames.append((s * every, frame(np.r_[np.ones(16), np.full(30, 2.0)], xyz, rng.normal(0, 0.05, (46, 3)))))
-    from granular.study import dense
     write_dump(dense.run_dump(folder, code), frames, (side, side))
     cfg_dir = os.path.join(folder, "bank" if code == "lammps" else f"granular_{code}")
     os.makedirs(cfg_dir, exist_ok=True)
