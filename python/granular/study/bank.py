@@ -10,8 +10,8 @@ restore unpacks a banked state into <runs>/<series>/<point>/ where the run there
 missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-outputs. bank
 analyses the windows [k W, (k + 1) W) that lie wholly in a run's dump and are not yet banked,
 appends them to windows.csv with the run's state point and seed (from its config.json), replaces
-the point's banked state with the run's newest checkpoint, and records the run's cost in
-<store>/<series>/costs.csv. adopt banks runs of another series as points of this one, where the two
+the point's banked state with the run's newest checkpoint, records the run's cost in
+<store>/<series>/costs.csv and writes the bank's row of <banks>/index.csv. adopt banks runs of another series as points of this one, where the two
 series files give them the same options apart from t_end and free_flight. status prints, per run,
 the span banked, Psi6 in the last two fifths and the cost, and per state point whether Psi6 has
 levelled off (the change from the fourth to the fifth fifth within its seed error). A run stopped
@@ -81,7 +81,7 @@ def banked_cost(banks, point, costs):
         return float(costs[point]["core_hours"])
     index = [r for r in read_windows(os.path.join(os.path.dirname(banks), "index.csv"))
              if r["series"] == os.path.basename(banks) and r["point"] == point]
-    return float(index[0]["core_hours"]) if index else None
+    return float(index[0]["core_hours"]) if index and index[0].get("core_hours") else None
 
 
 def bank_state(folder, point, banks, steps, t_now):
@@ -102,6 +102,46 @@ def bank_state(folder, point, banks, steps, t_now):
     os.replace(tmp, tar_path)
     print(f"{point}: banked state at t = {t_now:g} s ({os.path.getsize(tar_path) / 1e3:.0f} kB)")
     return None
+
+
+# data/banks/index.csv (data/README.md): one row per bank, the state point from the run's config.json
+INDEX_COLUMNS = ("series", "point", "seed", "phi_large", "phi_small", "d_large", "d_small", "L", "size_spread", "init",
+                 "steps", "t_reached", "core_hours", "size_bytes", "purpose", "restore")
+INDEX_FROM_CONFIG = ("seed", "phi_large", "phi_small", "d_large", "d_small", "L", "size_spread", "init")
+
+
+def series_description(series_dir, series):
+    """The `description:` of a series file, or "" where there is none (a bank's purpose until a
+    person words it better in the index)."""
+    try:
+        path = state_points.series_path(series_dir, series)
+        with open(path) as f:
+            return str((yaml.safe_load(f) or {}).get("description", ""))
+    except (OSError, ValueError):
+        return ""
+
+
+def index_bank(banks, series, point, store, runs, purpose):
+    """Writes the bank's row of <banks>/index.csv from the archive (its step, time, size), the run's
+    config.json (the state point) and its costs.csv row, keeping the row's purpose where it has one
+    and the rows' order (a new bank goes last)."""
+    path, tar_path = os.path.join(banks, "index.csv"), os.path.join(banks, series, point + ".tar.xz")
+    rows = read_windows(path)
+    old = next((r for r in rows if r["series"] == series and r["point"] == point), None)
+    with tarfile.open(tar_path) as t:
+        cfg = json.load(t.extractfile("config.json"))
+    steps, t_reached = banked_state(tar_path)
+    cost = banked_cost(os.path.join(banks, series), point, read_costs(store))
+    row = {"series": series, "point": point, **{k: cfg.get(k, "") for k in INDEX_FROM_CONFIG},
+           "steps": steps, "t_reached": f"{t_reached:.6g}", "size_bytes": os.path.getsize(tar_path),
+           "core_hours": "" if cost is None else f"{cost:.4g}",
+           "purpose": (old or {}).get("purpose") or purpose,
+           "restore": f"mkdir -p {runs}/{series}/{point} && tar -xJf {tar_path} -C {runs}/{series}/{point}"}
+    if old is None:
+        rows.append(row)
+    else:
+        old.update(row)
+    write_rows(path, INDEX_COLUMNS, rows)
 
 
 def bank_windows(folder, point, args, rows, have, state):
@@ -158,6 +198,8 @@ def bank(args):
                 bank_state(folder, point, os.path.join(args.banks, args.series), state.steps, state.time)  # the state first: it is what the next session needs
             bank_windows(folder, point, args, rows, have, state)
             bank_cost(folder, point, store)
+            if not args.windows_only:
+                index_bank(args.banks, args.series, point, store, args.runs, series_description(args.series_dir, args.series))
         except Exception as e:  # one broken point must not cost the others their bank
             failed.append(point)
             print(f"{point}: NOT banked: {e}", file=sys.stderr)
@@ -238,6 +280,7 @@ def adopt(args):
         if kept is not None and kept[0] > state.steps:
             print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")
         bank_cost(folder, point, store)
+        index_bank(args.banks, args.series, point, store, args.runs, series_description(args.series_dir, args.series))
         new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
         rows += new
         have.update({(point, round(float(r["t0"]), 6)): r for r in new})

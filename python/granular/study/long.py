@@ -41,6 +41,8 @@ def add_bank_commands(sub):
     p.add_argument("--windows-only", action="store_true",
                    help="keep the windows only, not the state (runs that finished and will not be continued)")
     p.add_argument("--points", nargs="+", help="only these points (default: all on disk)")
+    p.add_argument("--series-dir", default="workflow/series",
+                   help="the series files (a new bank's purpose in the index is its series' description)")
     p.set_defaults(func=bank.bank)
     p = sub.add_parser("restore", help="unpack the banked states where the run here is older or missing")
     common(p, False)

@@ -66,3 +66,31 @@ def test_status_takes_a_cost_from_the_index_where_costs_csv_has_none(tmp_path, s
     assert rc == 0
     assert "core-hours of the 1 runs with a recorded cost: 1.50" in out
     assert "(0.2, 0.8)                   2 seeds, 0-10 s: Psi6 in the last fifth 0.400 +- 0.100; change from the 4th +0.000 +- 0.000: levelled off" in out
+
+
+def test_bank_writes_its_row_of_the_index_and_keeps_a_worded_purpose(tmp_path, study):
+    banks, store = banks_of(tmp_path)
+    series_dir = tmp_path / "series"
+    series_dir.mkdir()
+    (series_dir / "s.yaml").write_text('description: "a toy series"\npoints:\n  - {phi_large: 0.2, phi_small: 0.8}\n')
+    run = write_run(str(tmp_path / "runs" / "s" / "p"), 0.2, 0.8, 7, steps=30000)
+    open(os.path.join(run, "summary.partial.json"), "w").write(json.dumps(
+        {"wall_seconds": 1800.0, "threads": 2, "particles": {"large": 10, "small": 20}, "time": 0.012, "steps": 30000}))
+    args = ("long", "bank", "--series", "s", "--runs", tmp_path / "runs", "--store", store, "--banks", banks,
+            "--series-dir", series_dir)
+    assert study(*args)[0] == 0
+    (row,) = csv.DictReader(open(banks / "index.csv"))
+    assert (row["series"], row["point"], row["seed"], row["phi_large"], row["phi_small"]) == ("s", "p", "7", "0.2", "0.8")
+    assert (row["steps"], row["t_reached"], row["core_hours"], row["purpose"]) == ("30000", "0.012", "1", "a toy series")
+    assert int(row["size_bytes"]) == os.path.getsize(banks / "s" / "p.tar.xz")
+    # a person words the purpose; the next bank, of a later state, keeps it and moves the rest on
+    text = (banks / "index.csv").read_text().replace("a toy series", "the worded purpose")
+    (banks / "index.csv").write_text(text)
+    write_run(run, 0.2, 0.8, 7, steps=60000)
+    open(os.path.join(run, "summary.partial.json"), "w").write(json.dumps(
+        {"wall_seconds": 3600.0, "threads": 2, "particles": {"large": 10, "small": 20}, "time": 0.024, "steps": 60000}))
+    assert study(*args)[0] == 0
+    (row,) = csv.DictReader(open(banks / "index.csv"))
+    assert (row["steps"], row["t_reached"], row["core_hours"], row["purpose"]) == ("60000", "0.024", "2", "the worded purpose")
+    # and the restore command it gives unpacks the bank
+    assert row["restore"] == f"mkdir -p {tmp_path / 'runs'}/s/p && tar -xJf {banks / 's' / 'p.tar.xz'} -C {tmp_path / 'runs'}/s/p"
