@@ -13,7 +13,7 @@
 description: "threshold: phi_l 0.4 and 0.5, phi_s 0.5-1.0, 3 seeds, 60 s"
 defaults:
   d_small: 0.001
-  t_end: 60
+  t_end: 20                 # raised sitting by sitting toward 60 s (banked in data/banks/threshold)
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
