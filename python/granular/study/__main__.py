@@ -18,6 +18,7 @@ GROUPS = {
     "ring": ("ring", "angular harmonics of S(k) on its first ring per species (m-fold symmetry) against a random null"),
     "dense": ("dense", "a dense state in LAMMPS and both engines: Psi6, contacts, temperatures, block errors, gaps"),
     "dense-micro": ("dense_micro", "a dense state in LAMMPS and granular: heights, wall contacts, overlaps, vz flatness"),
+    "formation": ("formation", "the formation of order from one start in LAMMPS and both engines: Psi6(t), S(k), gaps"),
 }
 
 
