@@ -187,15 +187,21 @@ def box_sides(box):
     return box[0][1] - box[0][0], box[1][1] - box[1][0]
 
 
-def hexatic_order(columns, box, hexatic):
-    """Psi6 and local Psi6 of the large spheres on xy (hexatic: a granular.Hexatic)."""
+def large_xy(columns, box):
+    """(xy of the large spheres (type 1) in [0, Lx) x [0, Ly), (Lx, Ly)); at least 3 of them."""
     large = columns["type"].astype(int) == 1
     if large.sum() < 3:
         raise ValueError(f"a frame holds {int(large.sum())} large spheres (type 1); Psi6 needs at least 3")
     (xlo, _), (ylo, _) = box[0], box[1]
     lx, ly = box_sides(box)
-    xy = np.column_stack([np.mod(columns["x"][large] - xlo, lx), np.mod(columns["y"][large] - ylo, ly)])
-    hexatic.compute(box=(lx, ly), points=xy)
+    return np.column_stack([np.mod(columns["x"][large] - xlo, lx), np.mod(columns["y"][large] - ylo, ly)]), (lx, ly)
+
+
+def hexatic_order(columns, box, hexatic):
+    """Psi6 and local Psi6 of the large spheres on xy (hexatic: a granular.Hexatic, which keeps
+    the frame's null where it draws one)."""
+    xy, sides = large_xy(columns, box)
+    hexatic.compute(box=sides, points=xy)
     return {"psi6": float(hexatic.order), "psi6_local": float(hexatic.local_order)}
 
 

@@ -14,17 +14,26 @@ neighbours, the 95th percentile of its patch null (granular.Hexatic: the frame's
 one random phase per patch of a 4 x 4 grid, 64 draws; docs/analysis.md), local Psi6 and the
 large-large contacts per large sphere (as granular.study dense).
 
-Per run and window [k W, (k + 1) W) of --window W seconds: the means of its frames
-(formation_windows.csv). Per code and window: the mean over the realisations and its standard
-error (formation_codes.csv; "granular" pools the two engines, as granular.study dense does).
+The shared start (a frame at t = 0, which LAMMPS dumps and granular does not) is left out. Per run
+and window [k W, (k + 1) W) of --window W seconds: the means of its frames, for the full windows
+only (W / the frame interval frames, the first one fewer; a run stopped inside a window loses
+that window)
+(formation_windows.csv). Per code and window: the mean over the realisations, its standard error
+and the number of runs (formation_codes.csv; "granular" pools the two engines where a state has
+both, as granular.study dense does; the figure draws a code's windows that all its runs hold).
 
-Over the span [--from, --to] (default: the second half of the shortest run), per run: the means of
-its frames, the fraction of its windows whose Psi6 exceeds their null, the first window that does,
-and the S(k) peak of the large spheres over the span's frames (the largest S off k = 0, k in units
-of 1 / d_l up to --k-max, as structure_analysis reports it). Per code: the mean over realisations
-and its standard error; per pair (LAMMPS against each engine and against granular): the gap, its
-error sqrt(err_a^2 + err_b^2), Welch's degrees of freedom and the two-sided p of Student's t
-(formation_span.csv, summary.md).
+Over the span [--from, --to), whole windows (default: the second half of the full windows that
+every run holds), per run: the means of its windows, the fraction of them whose Psi6 exceeds
+their null, the first window from t = 0 on that does (none: the run never ordered before --to;
+such runs are counted, and left out of that mean), and the S(k) peak of the large spheres over
+the span's frames (the largest S off k = 0, k in units of 1 / d_l up to --k-max, as
+structure_analysis reports it). A run that does not hold every window of the span is left out of
+it, and said so. Per code: the mean over realisations, its standard error and count; per pair
+(LAMMPS against each engine and against granular, step against skip): the gap, its error
+sqrt(err_a^2 + err_b^2), Welch's degrees of freedom and the two-sided p of Student's t
+(formation_span.csv, summary.md). The pairs share runs (granular is skip and step), so their p
+are not independent; "above the null" is a window's mean Psi6 against the mean of its frames'
+95th percentiles, a reading aid rather than a test at 5 %.
 
 Figures: formation_psi6.png (Psi6 against time per code, band one standard error, dashed the
 mean null) and formation_sk.png (the S(k) map over the span of each code's first realisation).
@@ -37,133 +46,124 @@ import numpy as np
 import pandas as pd
 
 from . import dense
-from .stats import standard_error
+from .stats import seed_stats
+from .windows import whole_windows
 
 OBSERVABLES = ("psi6", "psi6_null_p95", "psi6_local", "ll_contacts")
 SPAN_KEYS = ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "S_max")
 PAIRS = (("lammps", "skip"), ("lammps", "step"), ("lammps", "granular"), ("step", "skip"))
-
-
-def large_xy(columns, box):
-    """The large spheres' xy in [0, Lx) x [0, Ly), and the box's sides."""
-    large = columns["type"].astype(int) == 1
-    (xlo, _), (ylo, _) = box[0], box[1]
-    lx, ly = dense.box_sides(box)
-    return np.column_stack([np.mod(columns["x"][large] - xlo, lx), np.mod(columns["y"][large] - ylo, ly)]), (lx, ly)
+EPS = 1e-6  # of a window: a frame at t = k W (to rounding) opens window k
 
 
 def run_frames(run, frames):
-    """Per frame of one run: t and the OBSERVABLES."""
+    """Per frame of one run after t = 0: t, its window's index is set later, and the OBSERVABLES."""
     import granular
 
-    hexatic = granular.Hexatic()
+    hexatic = granular.Hexatic()  # with its patch null (4 x 4 patches, 64 draws)
     rows = []
     for step, columns, box in frames:
-        xy, sides = large_xy(columns, box)
-        hexatic.compute(box=sides, points=xy)
-        rows.append({"state": run["state"], "code": run["code"], "realisation": run["realisation"], "t": step * run["dt"],
-                     "psi6": float(hexatic.order), "psi6_null_p95": float(hexatic.null.p95),
-                     "psi6_local": float(hexatic.local_order), **dense.contact_numbers(columns, box)})
+        if step == 0:
+            continue
+        row = {"state": run["state"], "code": run["code"], "realisation": run["realisation"], "t": step * run["dt"]}
+        row.update(dense.hexatic_order(columns, box, hexatic))
+        row.update(psi6_null_p95=float(hexatic.null.p95), **dense.contact_numbers(columns, box))
+        rows.append(row)
     return pd.DataFrame(rows)
 
 
-def sk_over(frames, t_from, t_to, dt, d_large, k_max):
-    """The S(k) map (kx, ky, S) of the large spheres over the frames in [t_from, t_to], and its peak."""
-    import granular
-
-    sk = granular.StructureFactor(k_max=k_max, diameter=d_large)
-    n = 0
-    for step, columns, box in frames:
-        if t_from <= step * dt <= t_to:
-            xy, sides = large_xy(columns, box)
-            sk.compute(box=sides, points=xy, reset=n == 0)
-            n += 1
-    if n == 0:
-        return None, math.nan
-    kx, ky, s = np.asarray(sk.kx), np.asarray(sk.ky), np.array(sk.S, dtype=float)
-    s[np.searchsorted(kx, 0.0), np.searchsorted(ky, 0.0)] = np.nan  # S(0) = N
-    return (kx, ky, s), float(np.nanmax(s))
-
-
-def window_table(table, width):
-    """Per run and window [k W, (k + 1) W): the frame means (windows holding a frame only)."""
-    t = table.assign(t0=np.floor(table["t"] / width + 1e-9) * width)
-    keys = ["state", "code", "realisation", "t0"]
-    out = t.groupby(keys, sort=True)[list(OBSERVABLES)].mean().reset_index()
-    out["frames"] = t.groupby(keys, sort=True).size().to_numpy()
-    out["t1"] = out["t0"] + width
+def full_windows(table, width):
+    """Per window [k W, (k + 1) W) that holds W / interval frames of the run (one fewer in the first,
+    without its t = 0 frame): the frame means."""
+    per = round(width / dense.frame_interval(table["t"]))
+    if per < 1:
+        raise ValueError(f"--window {width:g} s is shorter than the frames' interval")
+    t = table.assign(k=np.floor(table["t"] / width + EPS).astype(int))
+    g = t.groupby("k", sort=True)
+    out = g[list(OBSERVABLES)].mean()
+    out["frames"] = g.size()
+    out = out[out["frames"] == per - (out.index == 0)].reset_index()  # [0, W) lacks the t = 0 frame
+    for c in ("state", "code", "realisation"):
+        out.insert(0, c, table[c].iloc[0])
+    out["t0"], out["t1"] = out["k"] * width, (out["k"] + 1) * width
     out["above_null"] = (out["psi6"] > out["psi6_null_p95"]).astype(float)
     return out
 
 
 def with_granular(table):
-    """The table with the engines' rows again as code "granular" (where both engines ran)."""
+    """The table with the engines' rows again as code "granular", in each state that has both."""
     name, engines = dense.GRANULAR
-    eng = table[table["code"].isin(engines)]
-    if set(eng["code"]) != set(engines):
-        return table
-    return pd.concat([table, eng.assign(code=name)], ignore_index=True)
+    parts = [table]
+    for _, g in table[table["code"].isin(engines)].groupby("state"):
+        if set(g["code"]) == set(engines):
+            parts.append(g.assign(code=name))
+    return pd.concat(parts, ignore_index=True)
 
 
 def code_windows(windows):
-    """Per state, code and window: the mean over realisations, its standard error and their count."""
-    rows = []
-    for (state, code, t0), g in with_granular(windows).groupby(["state", "code", "t0"], sort=True):
-        row = {"state": state, "code": code, "t0": t0, "t1": t0 + (g["t1"] - g["t0"]).iloc[0], "runs": len(g)}
-        for key in OBSERVABLES + ("above_null",):
-            row[key], row[key + "_err"] = float(g[key].mean()), standard_error(g[key])
-        rows.append(row)
-    return pd.DataFrame(rows)
+    """Per state, code and window: mean over realisations, standard error, count."""
+    out = seed_stats(with_granular(windows), ["state", "code", "k", "t0", "t1"], OBSERVABLES + ("above_null",))
+    return out.rename(columns={"psi6_n": "runs"})
 
 
-def span_row(run, table, windows, t_from, t_to, sk_peak):
-    """One run over [t_from, t_to]: its frame means, windows above their null, the first such window."""
-    f = table[(table["t"] >= t_from) & (table["t"] <= t_to)]
-    w = windows[(windows["t0"] >= t_from - 1e-9) & (windows["t1"] <= t_to + 1e-9)]
-    first = windows.loc[windows["above_null"] > 0, "t0"]
-    return {"state": run["state"], "code": run["code"], "realisation": run["realisation"], "frames": len(f),
-            "psi6": f["psi6"].mean(), "psi6_null_p95": f["psi6_null_p95"].mean(), "psi6_local": f["psi6_local"].mean(),
-            "ll_contacts": f["ll_contacts"].mean(), "above_null": w["above_null"].mean() if len(w) else math.nan,
-            "first_above_null": float(first.min()) if len(first) else math.nan, "S_max": sk_peak}
+def sk_over(frames, dt, k_range, width, d_large, k_max):
+    """The S(k) map (kx, ky, S) of the large spheres over the frames of windows k_range, and its peak."""
+    import granular
+
+    sk = granular.StructureFactor(k_max=k_max, diameter=d_large)
+    n = 0
+    for step, columns, box in frames:
+        if step > 0 and math.floor(step * dt / width + EPS) in k_range:
+            xy, sides = dense.large_xy(columns, box)
+            sk.compute(box=sides, points=xy, reset=n == 0)
+            n += 1
+    kx, ky, s = np.asarray(sk.kx), np.asarray(sk.ky), np.array(sk.S, dtype=float)
+    s[np.searchsorted(kx, 0.0), np.searchsorted(ky, 0.0)] = np.nan  # S(0) = N
+    return (kx, ky, s), float(np.nanmax(s))
+
+
+def span_row(windows, k_range, t_to):
+    """One run over the span's windows: their means, the share above their null; its first window
+    above the null from t = 0 up to t_to."""
+    w = windows[windows["k"].isin(k_range)]
+    first = windows.loc[(windows["above_null"] > 0) & (windows["t1"] <= t_to + 1e-9), "t0"]
+    return {**{k: w[k].mean() for k in OBSERVABLES}, "above_null": w["above_null"].mean(), "windows": len(w),
+            "first_above_null": float(first.min()) if len(first) else math.nan}
 
 
 def span_summary(span):
-    """Per state and code, the mean of the runs' span values +- standard error; per pair the gap."""
-    rows = []
-    for (state, code), g in with_granular(span).groupby(["state", "code"], sort=True):
-        row = {"kind": "code", "state": state, "code": code, "runs": len(g)}
-        for key in SPAN_KEYS:
-            v = g[key].dropna()
-            row[key], row[key + "_err"], row[key + "_n"] = (float(v.mean()) if len(v) else math.nan), standard_error(v), len(v)
-        rows.append(row)
-    codes = {(r["state"], r["code"]): r for r in rows}
-    for state in sorted({r["state"] for r in rows}):
+    """Per state and code, the runs' span values pooled; per pair of codes, the gap."""
+    codes = seed_stats(with_granular(span), ["state", "code"], SPAN_KEYS)
+    codes["runs"] = codes["psi6_n"]
+    rows = [{"kind": "code", **r} for r in codes.to_dict("records")]
+    by = {(r["state"], r["code"]): r for r in rows}
+    for state in sorted(set(codes["state"])):
         for a, b in PAIRS:
-            if (state, a) not in codes or (state, b) not in codes:
+            if (state, a) not in by or (state, b) not in by:
                 continue
-            ra, rb = codes[(state, a)], codes[(state, b)]
+            ra, rb = by[(state, a)], by[(state, b)]
             row = {"kind": "gap", "state": state, "code": f"{a} - {b}", "runs": f"{ra['runs']} / {rb['runs']}"}
             for key in SPAN_KEYS:
                 ea, eb = ra[key + "_err"], rb[key + "_err"]
                 err = math.hypot(ea, eb)
                 gap = ra[key] - rb[key]
                 dof = dense.welch_dof(ea, ra[key + "_n"] - 1, eb, rb[key + "_n"] - 1)
-                row[key], row[key + "_err"] = gap, err
-                row[key + "_p"] = dense.two_sided_p(gap / err if err > 0 else math.nan, dof)
+                row.update({key: gap, key + "_err": err, key + "_n": min(ra[key + "_n"], rb[key + "_n"]),
+                            key + "_p": dense.two_sided_p(gap / err if err > 0 else math.nan, dof)})
             rows.append(row)
     return pd.DataFrame(rows)
 
 
 def markdown(summary, t_from, t_to):
-    pm = lambda v, e, d: "n/a" if not math.isfinite(v) else f"{v:.{d}f}" + ("" if not math.isfinite(e) else f" +- {e:.{d}f}")
-    lines = [f"{t_from:g}-{t_to:g} s: mean over realisations +- standard error; gaps with the two-sided p (Welch)", "",
+    lines = [f"{t_from:g}-{t_to:g} s: mean over realisations ± standard error; gaps with the two-sided p (Welch); "
+             "first above null: mean over the runs that got there (n of the runs)", "",
              "| state | code | runs | Psi6 | local Psi6 | l-l contacts | windows above null | first above null [s] | S(k) peak |",
              "|---|---|---|---|---|---|---|---|---|"]
     for _, r in summary.iterrows():
         cells = []
-        for key, d in (("psi6", 3), ("psi6_local", 3), ("ll_contacts", 3), ("above_null", 2), ("first_above_null", 1),
-                       ("S_max", 1)):
-            c = pm(r[key], r[key + "_err"], d)
+        for key in ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "S_max"):
+            c = "n/a" if not math.isfinite(r[key]) else dense.format_pm(r[key], r[key + "_err"], signed=r["kind"] == "gap")
+            if key == "first_above_null" and r["kind"] == "code":
+                c += f" (n {int(r[key + '_n'])})"
             if r["kind"] == "gap" and math.isfinite(r[key + "_p"]):
                 c += f" (p {r[key + '_p']:.2g})"
             cells.append(c)
@@ -181,6 +181,7 @@ def figures(out, codes, sk_maps, t_from, t_to):
     fig, axes = plt.subplots(1, len(states), figsize=(6.5 * len(states), 4), squeeze=False)
     for ax, state in zip(axes[0], states):
         for code, g in codes[codes["state"] == state].groupby("code", sort=True):
+            g = g[g["runs"] == g["runs"].max()]  # the windows every run of the code holds
             mid = (g["t0"] + g["t1"]) / 2
             err = np.nan_to_num(g["psi6_err"].to_numpy())
             line, = ax.plot(mid, g["psi6"], marker="o", ms=3, label=f"{code} ({g['runs'].max()} runs)")
@@ -194,8 +195,6 @@ def figures(out, codes, sk_maps, t_from, t_to):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "formation_psi6.png"), dpi=90)
     plt.close(fig)
-    if not sk_maps:
-        return
     keys = sorted(sk_maps)
     fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3.4), squeeze=False)
     for ax, key in zip(axes[0], keys):
@@ -212,40 +211,58 @@ def figures(out, codes, sk_maps, t_from, t_to):
     plt.close(fig)
 
 
-def analyse(root, width, t_from=None, t_to=None, k_max=12.0, unfinished=False, log=None):
-    """(per-frame table, windows, code windows, span rows, span summary, S(k) maps, span)."""
-    runs = dense.find_runs(root, unfinished=unfinished)
-    tables, dumps = [], {}
-    for run in runs:
-        frames = dense.read_frames(run["dump"], run["finished"])
-        if len(frames) < 2:
-            if log:
-                print(f"left out: {run['folder']} holds {len(frames)} frames", file=log)
-            continue
-        tables.append(run_frames(run, frames))
-        dumps[(run["state"], run["code"], run["realisation"])] = (run, frames)
-    if not tables:
-        raise ValueError(f"no run under {root!r} holds two frames yet")
-    table = pd.concat(tables, ignore_index=True)
-    shortest = min(t["t"].max() for t in tables)
-    t_to = shortest if t_to is None else t_to
-    t_from = t_to / 2 if t_from is None else t_from
+def span_of(windows, width, t_from, t_to, log):
+    """The span [t_from, t_to) in whole windows; by default the second half of the full windows
+    that every run holds."""
+    for name, t in (("--from", t_from), ("--to", t_to)):
+        if t is not None and abs(t / width - round(t / width)) > EPS:
+            raise ValueError(f"{name} {t:g} is not a whole number of windows of {width:g} s")
+    if t_to is None:
+        t_to = float(windows.groupby(["state", "code", "realisation"])["t1"].max().min())
+        if log:
+            print(f"the span ends at {t_to:g} s, the end of the last full window of the shortest run", file=log)
+    if t_from is None:
+        t_from = math.floor(t_to / 2 / width + EPS) * width
     if not t_from < t_to:
         raise ValueError(f"the span {t_from:g}-{t_to:g} s is empty (--from must lie below --to)")
-    windows = window_table(table, width)
-    span, sk_maps = [], {}
-    for key, (run, frames) in sorted(dumps.items()):
-        mine = table[(table["state"] == key[0]) & (table["code"] == key[1]) & (table["realisation"] == key[2])]
-        if mine["t"].max() < t_to - 1e-9:
+    return t_from, t_to
+
+
+def analyse(root, width, t_from=None, t_to=None, k_max=12.0, unfinished=False, log=None):
+    """(per-frame table, windows, code windows, span rows, span summary, S(k) maps, span)."""
+    runs, tables, windows = dense.find_runs(root, unfinished=unfinished), [], []
+    for run in runs:
+        frames = dense.read_frames(run["dump"], run["finished"])
+        table = run_frames(run, frames)
+        w = full_windows(table, width) if len(table) >= 2 else pd.DataFrame()
+        if w.empty:
             if log:
-                print(f"left out of the span: {run['folder']} reaches {mine['t'].max():g} s, not {t_to:g} s", file=log)
+                print(f"left out: {run['folder']} holds no full window of {width:g} s", file=log)
             continue
-        d_large = float(2 * np.max(frames[0][1]["radius"][frames[0][1]["type"].astype(int) == 1]))
-        sk_map, peak = sk_over(frames, t_from, t_to, run["dt"], d_large, k_max)
-        if (key[0], key[1]) not in {(k[0], k[1]) for k in sk_maps} and sk_map is not None:
+        run["frames"] = frames
+        tables.append(table)
+        windows.append(w)
+    if not windows:
+        raise ValueError(f"no run under {root!r} holds a full window of {width:g} s yet")
+    table, windows = pd.concat(tables, ignore_index=True), pd.concat(windows, ignore_index=True)
+    t_from, t_to = span_of(windows, width, t_from, t_to, log)
+    k_range = whole_windows(t_from, t_to, width)
+    span, sk_maps = [], {}
+    for run in (r for r in runs if "frames" in r):
+        key = (run["state"], run["code"], run["realisation"])
+        mine = windows[(windows["state"] == key[0]) & (windows["code"] == key[1]) & (windows["realisation"] == key[2])]
+        if not set(k_range) <= set(mine["k"]):
+            if log:
+                print(f"left out of the span: {run['folder']} does not hold every window of {t_from:g}-{t_to:g} s", file=log)
+            continue
+        columns = run["frames"][0][1]
+        d_large = float(2 * np.max(columns["radius"][columns["type"].astype(int) == 1]))
+        sk_map, peak = sk_over(run["frames"], run["dt"], k_range, width, d_large, k_max)
+        if not any(k[:2] == key[:2] for k in sk_maps):
             sk_maps[key] = sk_map
-        mw = windows[(windows["state"] == key[0]) & (windows["code"] == key[1]) & (windows["realisation"] == key[2])]
-        span.append(span_row(run, mine, mw, t_from, t_to, peak))
+        span.append({"state": key[0], "code": key[1], "realisation": key[2], **span_row(mine, k_range, t_to), "S_max": peak})
+    if not span:
+        raise ValueError(f"no run holds every window of {t_from:g}-{t_to:g} s")
     span = pd.DataFrame(span)
     return table, windows, code_windows(windows), span, span_summary(span), sk_maps, (t_from, t_to)
 
@@ -263,7 +280,7 @@ def run(args):
     os.makedirs(args.out, exist_ok=True)
     for name, t in (("formation_frames", table), ("formation_windows", windows), ("formation_codes", codes),
                     ("formation_runs", span), ("formation_span", summary)):
-        t.to_csv(os.path.join(args.out, name + ".csv"), index=False, float_format="%.6g")
+        t.to_csv(os.path.join(args.out, name + ".csv"), index=False, float_format="%.9g")
     text = markdown(summary, t_from, t_to)
     with open(os.path.join(args.out, "summary.md"), "w") as f:
         f.write(text + "\n")

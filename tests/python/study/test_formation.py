@@ -7,6 +7,7 @@ import os
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats as scipy_stats
 
 from granular.study import dense
 from test_dense import R_LARGE, frame, needs_core, triangular_lattice, write_dump
@@ -14,16 +15,17 @@ from test_dense import R_LARGE, frame, needs_core, triangular_lattice, write_dum
 EVERY, DT = 250000, 4e-7  # frames 0.1 s apart
 
 
-def write_run(root, state, k, code, t_order, seed, n_frames=30):
-    """36 large spheres at random places until t_order, on a lattice from then on."""
+def write_run(root, state, k, code, t_order, seed, n_frames=30, jitter=2e-4, from_zero=False):
+    """36 large spheres at random places until t_order, from then on on a lattice, each site moved
+    by a Gaussian of jitter [m] per axis (its Bragg peak then lies below N, S(0) = N)."""
     folder = os.path.join(root, state, f"r{k}", code)
     rng = np.random.default_rng(seed)
     xy, sides = triangular_lattice(6, 6)
     frames = []
-    for s in range(1, n_frames + 1):
+    for s in range(0 if from_zero else 1, n_frames + 1):
         t = s * EVERY * DT
-        pts = xy if t >= t_order - 1e-9 else rng.uniform(0, 1, xy.shape) * sides
-        frames.append((s * EVERY, frame(np.ones(len(pts)), np.column_stack([pts, np.full(len(pts), R_LARGE)]))))
+        pts = xy + rng.normal(0, jitter, xy.shape) if t >= t_order - 1e-9 else rng.uniform(0, 1, xy.shape) * sides
+        frames.append((s * EVERY, frame(np.ones(len(pts)), np.column_stack([np.mod(pts, sides), np.full(len(pts), R_LARGE)]))))
     write_dump(dense.run_dump(folder, code), frames, sides)
     cfg_dir = os.path.join(folder, "bank" if code == "lammps" else f"granular_{code}")
     os.makedirs(cfg_dir, exist_ok=True)
@@ -33,39 +35,73 @@ def write_run(root, state, k, code, t_order, seed, n_frames=30):
         json.dump({"wall_s": 1.0}, f)
 
 
+LAMMPS_ORDERS, ENGINES_ORDER = (1.0, 1.5, 2.0), (1.5, 2.0, 2.5)
+
+
 def test_formation_times_windows_and_the_lattice_peak(tmp_path, study):
     needs_core()
     root = tmp_path / "runs"
     for k in range(3):
-        write_run(str(root), "l35", k, "lammps", 1.0, seed=k)
+        write_run(str(root), "l35", k, "lammps", LAMMPS_ORDERS[k], seed=k, from_zero=True)  # LAMMPS dumps t = 0 too
         for j, code in enumerate(("skip", "step")):
-            write_run(str(root), "l35", k, code, 1.5, seed=10 + 2 * k + j)
-    rc, out, err = study("formation", root, "--out", tmp_path / "out", "--window", "0.5", "--from", "2", "--to", "3")
+            write_run(str(root), "l35", k, code, ENGINES_ORDER[k], seed=10 + 2 * k + j)
+    rc, out, err = study("formation", root, "--out", tmp_path / "out", "--window", "0.5", "--from", "2.5", "--to", "3")
     assert rc == 0, err
+    windows = pd.read_csv(tmp_path / "out" / "formation_windows.csv")
+    # the t = 0 frame is left out (0-0.5 s: 4 frames), the last frame, at 3.0 s, opens no full window
+    assert set(windows.loc[windows["t0"] == 0, "frames"]) == {4} and set(windows.loc[windows["t0"] > 0, "frames"]) == {5}
+    assert windows["t1"].max() == 3.0
     codes = pd.read_csv(tmp_path / "out" / "formation_codes.csv").set_index(["code", "t0"])
-    # 1.0-1.5 s: LAMMPS's lattice (Psi6 = 1 in every frame), the engines still random
-    assert codes.loc[("lammps", 1.0), "psi6"] == pytest.approx(1.0, abs=1e-9)
+    # 1.0-1.5 s: one LAMMPS run on the lattice, the others random; the engines all random
+    assert codes.loc[("lammps", 1.0), "above_null"] == pytest.approx(1 / 3)
     assert codes.loc[("lammps", 1.0), "runs"] == 3 and codes.loc[("granular", 1.0), "runs"] == 6
-    assert codes.loc[("granular", 1.0), "psi6"] < 0.5 and codes.loc[("granular", 1.5), "psi6"] == pytest.approx(1.0, abs=1e-9)
-    assert codes.loc[("lammps", 1.0), "above_null"] == 1.0
+    assert codes.loc[("granular", 1.0), "above_null"] == 0 and codes.loc[("granular", 2.5), "above_null"] == 1
     runs = pd.read_csv(tmp_path / "out" / "formation_runs.csv")
-    assert len(runs) == 9 and set(runs["frames"]) == {11}  # 2.0 to 3.0 s
-    # the lattice's Bragg peak: S = |sum_j exp(i k r_j)|^2 / N = N at a reciprocal lattice vector
-    assert np.allclose(runs["S_max"], 36.0, rtol=1e-9)
-    assert (runs.loc[runs["code"] == "lammps", "first_above_null"] <= 1.0 + 1e-9).all()
+    assert len(runs) == 9 and set(runs["windows"]) == {1}
+    # the first window above the null is when each run jumped onto the lattice
+    want = {("lammps", k): LAMMPS_ORDERS[k] for k in range(3)} | {(c, k): ENGINES_ORDER[k] for c in ("skip", "step") for k in range(3)}
+    assert {(r.code, r.realisation): r.first_above_null for r in runs.itertuples()} == want
+    # the jittered lattice's Bragg peak: below N = 36 (a Debye-Waller factor), far above the liquid's
+    assert (runs["S_max"] < 36).all() and (runs["S_max"] > 25).all()
     s = pd.read_csv(tmp_path / "out" / "formation_span.csv").set_index("code")
-    assert s.loc["lammps - granular", "psi6"] == pytest.approx(0.0, abs=1e-9)
-    assert s.loc["granular", "psi6"] == pytest.approx(1.0, abs=1e-9) and str(s.loc["granular", "runs"]) == "6"
+    gap = s.loc["lammps - granular"]
+    assert gap["first_above_null"] == pytest.approx(-0.5)
+    a = runs.loc[runs["code"] == "lammps", "first_above_null"]
+    b = runs.loc[runs["code"] != "lammps", "first_above_null"]
+    assert gap["first_above_null_p"] == pytest.approx(scipy_stats.ttest_ind(a, b, equal_var=False).pvalue, rel=1e-6)
+    assert gap["psi6_local"] == pytest.approx(0.0, abs=0.05)
+    assert s.loc["granular", "ll_contacts"] == pytest.approx(runs.loc[runs["code"] != "lammps", "ll_contacts"].mean(), rel=1e-6)
     assert "| l35 | lammps - granular | 3 / 6 |" in out
     for name in ("formation_psi6.png", "formation_sk.png", "summary.md", "formation_frames.csv"):
         assert (tmp_path / "out" / name).exists()
 
 
-def test_an_empty_span_and_a_folder_without_runs_are_refused(tmp_path, study):
+def test_a_short_run_loses_its_partial_window_and_the_span(tmp_path, study):
+    needs_core()
+    root = tmp_path / "runs"
+    write_run(str(root), "a", 0, "lammps", 0.5, seed=1)
+    write_run(str(root), "a", 1, "lammps", 0.5, seed=2)
+    write_run(str(root), "a", 0, "skip", 0.5, seed=3, n_frames=12)  # to 1.2 s: 1.0-1.5 s is not full
+    rc, out, err = study("formation", root, "--out", tmp_path / "out", "--window", "0.5")
+    assert rc == 0, err
+    windows = pd.read_csv(tmp_path / "out" / "formation_windows.csv")
+    assert windows[windows["code"] == "skip"]["t1"].max() == 1.0
+    assert "the span ends at 1 s" in err  # the default span: the shortest run's full windows
+    s = pd.read_csv(tmp_path / "out" / "formation_span.csv").set_index("code")
+    assert "granular" not in s.index  # one engine only: no pooled code
+    rc, _, err = study("formation", root, "--out", tmp_path / "out2", "--window", "0.5", "--from", "1", "--to", "2")
+    assert rc == 0 and "does not hold every window of 1-2 s" in err
+    assert "skip" not in set(pd.read_csv(tmp_path / "out2" / "formation_runs.csv")["code"])
+
+
+def test_refusals(tmp_path, study):
     needs_core()
     (tmp_path / "empty").mkdir()
     rc, _, err = study("formation", tmp_path / "empty", "--out", tmp_path / "out")
     assert rc == 2 and "no finished run" in err
     write_run(str(tmp_path / "runs"), "a", 0, "lammps", 1.0, seed=1)
-    rc, _, err = study("formation", tmp_path / "runs", "--out", tmp_path / "out", "--from", "2", "--to", "1")
-    assert rc == 2 and "--from must lie below --to" in err
+    for args, message in ((("--from", "2", "--to", "1"), "--from must lie below --to"),
+                          (("--from", "0.3", "--to", "1"), "--from 0.3 is not a whole number of windows of 0.5 s"),
+                          (("--from", "1", "--to", "10"), "no run holds every window of 1-10 s")):
+        rc, _, err = study("formation", tmp_path / "runs", "--out", tmp_path / "out", "--window", "0.5", *args)
+        assert rc == 2 and message in err, err
