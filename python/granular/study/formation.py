@@ -24,8 +24,9 @@ both, as granular.study dense does; the figure draws a code's windows that all i
 
 Over the span [--from, --to), whole windows (default: the second half of the full windows that
 every run holds), per run: the means of its windows, the fraction of them whose Psi6 exceeds
-their null, the first window from t = 0 on that does (none: the run never ordered before --to;
-such runs are counted, and left out of that mean), and the S(k) peak of the large spheres over
+their null, the first window from t = 0 on that does and the start of the last stretch of
+windows above it that reaches --to (none: the run is not above its null then; such runs are
+counted, and left out of that mean), and the S(k) peak of the large spheres over
 the span's frames (the largest S off k = 0, k in units of 1 / d_l up to --k-max, as
 structure_analysis reports it). A run that does not hold every window of the span is left out of
 it, and said so. Per code: the mean over realisations, its standard error and count; per pair
@@ -50,7 +51,7 @@ from .stats import seed_stats
 from .windows import whole_windows
 
 OBSERVABLES = ("psi6", "psi6_null_p95", "psi6_local", "ll_contacts")
-SPAN_KEYS = ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "S_max")
+SPAN_KEYS = ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "stays_above_null", "S_max")
 PAIRS = (("lammps", "skip"), ("lammps", "step"), ("lammps", "granular"), ("step", "skip"))
 EPS = 1e-6  # of a window: a frame at t = k W (to rounding) opens window k
 
@@ -125,9 +126,13 @@ def span_row(windows, k_range, t_to):
     """One run over the span's windows: their means, the share above their null; its first window
     above the null from t = 0 up to t_to."""
     w = windows[windows["k"].isin(k_range)]
-    first = windows.loc[(windows["above_null"] > 0) & (windows["t1"] <= t_to + 1e-9), "t0"]
+    upto = windows[windows["t1"] <= t_to + 1e-9].sort_values("k")
+    first = upto.loc[upto["above_null"] > 0, "t0"]
+    below = upto.loc[upto["above_null"] == 0, "t1"]
+    # the start of the last stretch of windows above the null, when it reaches t_to
+    stays = (float(below.max()) if len(below) else float(upto["t0"].min())) if upto["above_null"].iloc[-1] > 0 else math.nan
     return {**{k: w[k].mean() for k in OBSERVABLES}, "above_null": w["above_null"].mean(), "windows": len(w),
-            "first_above_null": float(first.min()) if len(first) else math.nan}
+            "first_above_null": float(first.min()) if len(first) else math.nan, "stays_above_null": stays}
 
 
 def span_summary(span):
@@ -155,14 +160,14 @@ def span_summary(span):
 
 def markdown(summary, t_from, t_to):
     lines = [f"{t_from:g}-{t_to:g} s: mean over realisations ± standard error; gaps with the two-sided p (Welch); "
-             "first above null: mean over the runs that got there (n of the runs)", "",
-             "| state | code | runs | Psi6 | local Psi6 | l-l contacts | windows above null | first above null [s] | S(k) peak |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "first above null, above null from: means over the runs that got there (n of the runs)", "",
+             "| state | code | runs | Psi6 | local Psi6 | l-l contacts | windows above null | first above null [s] | above null from [s] | S(k) peak |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in summary.iterrows():
         cells = []
-        for key in ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "S_max"):
+        for key in SPAN_KEYS:
             c = "n/a" if not math.isfinite(r[key]) else dense.format_pm(r[key], r[key + "_err"], signed=r["kind"] == "gap")
-            if key == "first_above_null" and r["kind"] == "code":
+            if key in ("first_above_null", "stays_above_null") and r["kind"] == "code":
                 c += f" (n {int(r[key + '_n'])})"
             if r["kind"] == "gap" and math.isfinite(r[key + "_p"]):
                 c += f" (p {r[key + '_p']:.2g})"

@@ -61,6 +61,7 @@ def test_formation_times_windows_and_the_lattice_peak(tmp_path, study):
     # the first window above the null is when each run jumped onto the lattice
     want = {("lammps", k): LAMMPS_ORDERS[k] for k in range(3)} | {(c, k): ENGINES_ORDER[k] for c in ("skip", "step") for k in range(3)}
     assert {(r.code, r.realisation): r.first_above_null for r in runs.itertuples()} == want
+    assert {(r.code, r.realisation): r.stays_above_null for r in runs.itertuples()} == want  # and stayed there
     # the jittered lattice's Bragg peak: below N = 36 (a Debye-Waller factor), far above the liquid's
     assert (runs["S_max"] < 36).all() and (runs["S_max"] > 25).all()
     s = pd.read_csv(tmp_path / "out" / "formation_span.csv").set_index("code")
