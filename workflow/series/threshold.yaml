@@ -8,12 +8,13 @@
 # Ratio 3, binary, L = 50 mm, Gamma = 25, lammps-2021, skip engine, dt = 4e-7 s: the options of the
 # seeds and finding2 series. seed = 400 + 10 p + r for point p = 0..6 in the order below and seed
 # r = 1..3. A run of 60 s is 1.5e8 steps of 1,769-3,324 spheres, about 0.3-0.7 core-hours at
-# 4-5 ns per particle-step; the 21 runs about 10 core-hours. Runs longer than a sitting go on
+# 4-5 ns per particle-step; the 21 runs about 10 core-hours (measured: 4.4 core-hours to 34 s at
+# 2.6-4.5 ns, docs/reproduction/long/threshold/costs.csv). Runs longer than a sitting go on
 # through the bank (docs/workflow.md, "Runs longer than a sitting").
 description: "threshold: phi_l 0.4 and 0.5, phi_s 0.5-1.0, 3 seeds, 60 s"
 defaults:
   d_small: 0.001
-  t_end: 20                 # raised sitting by sitting toward 60 s (banked in data/banks/threshold)
+  t_end: 34                 # raised sitting by sitting toward 60 s (banked in data/banks/threshold)
   t_sample: 1.0
   sample_every: 250000     # 0.1 s between samples and dump frames
   checkpoint_every: 2500000  # 1 s
