@@ -11,8 +11,9 @@ missing; workflow/scripts/run_point.sh then continues it with --resume --fresh-o
 analyses the windows [k W, (k + 1) W) that lie wholly in a run's dump and are not yet banked,
 appends them to windows.csv with the run's state point and seed (from its config.json), replaces
 the point's banked state with the run's newest checkpoint, records the run's cost in
-<store>/<series>/costs.csv and writes the bank's row of <banks>/index.csv. adopt banks runs of another series as points of this one, where the two
-series files give them the same options apart from t_end and free_flight. status prints, per run,
+<store>/<series>/costs.csv and writes the bank's row of <banks>/index.csv. adopt banks runs of
+another series as points of this one, where the two series files give them the same options
+apart from t_end and free_flight. status prints, per run,
 the span banked, Psi6 in the last two fifths and the cost, and per state point whether Psi6 has
 levelled off (the change from the fourth to the fifth fifth within its seed error). A run stopped
 in the middle of a window loses that window: let runs end on a whole window.
@@ -40,11 +41,16 @@ from .windows import COLUMNS, COST_COLUMNS, check_states, read_costs, read_windo
 BANKED_FILES = ("checkpoint.bin", "config.json", "workflow_args.txt")
 
 
-def banked_state(tar_path):
-    """(steps, time) of a banked state, from the checkpoint and config inside the archive."""
+def banked_step_config(tar_path):
+    """(steps, config) of a banked state: the checkpoint's step and the run's config.json."""
     with tarfile.open(tar_path) as t:
         steps = header_step(t.extractfile("checkpoint.bin").read(32), f"{tar_path}: checkpoint.bin")
-        cfg = json.load(t.extractfile("config.json"))
+        return steps, json.load(t.extractfile("config.json"))
+
+
+def banked_state(tar_path):
+    """(steps, time) of a banked state, from the checkpoint and config inside the archive."""
+    steps, cfg = banked_step_config(tar_path)
     return steps, steps * float(cfg["dt"])
 
 
@@ -128,9 +134,8 @@ def index_bank(banks, series, point, store, runs, purpose):
     path, tar_path = os.path.join(banks, "index.csv"), os.path.join(banks, series, point + ".tar.xz")
     rows = read_windows(path)
     old = next((r for r in rows if r["series"] == series and r["point"] == point), None)
-    with tarfile.open(tar_path) as t:
-        cfg = json.load(t.extractfile("config.json"))
-    steps, t_reached = banked_state(tar_path)
+    steps, cfg = banked_step_config(tar_path)
+    t_reached = steps * float(cfg["dt"])
     cost = banked_cost(os.path.join(banks, series), point, read_costs(store))
     row = {"series": series, "point": point, **{k: cfg.get(k, "") for k in INDEX_FROM_CONFIG},
            "steps": steps, "t_reached": f"{t_reached:.6g}", "size_bytes": os.path.getsize(tar_path),
@@ -182,6 +187,7 @@ def bank(args):
                          f"--window {args.window:g} would mix widths")
     have = {(r["point"], round(float(r["t0"]), 6)) for r in rows}
     failed = []
+    purpose = series_description(args.series_dir, args.series)  # a new bank's purpose in the index
     on_disk = sorted(os.listdir(runs)) if os.path.isdir(runs) else []
     unknown = sorted(set(args.points or []) - set(on_disk))
     if unknown:
@@ -199,7 +205,7 @@ def bank(args):
             bank_windows(folder, point, args, rows, have, state)
             bank_cost(folder, point, store)
             if not args.windows_only:
-                index_bank(args.banks, args.series, point, store, args.runs, series_description(args.series_dir, args.series))
+                index_bank(args.banks, args.series, point, store, args.runs, purpose)
         except Exception as e:  # one broken point must not cost the others their bank
             failed.append(point)
             print(f"{point}: NOT banked: {e}", file=sys.stderr)
@@ -248,6 +254,7 @@ def adopt(args):
         raise SystemExit(f"granular.study: the windows of {args.from_series} and {args.series} have different widths "
                          f"({', '.join(f'{w:g}' for w in sorted(widths))} s)")
     have = {(r["point"], round(float(r["t0"]), 6)): r for r in rows}
+    purpose = series_description(args.series_dir, args.series)
     for point in args.points:
         want = point_args(args.series_dir, args.config, args.profile, args.series, point)
         if want is None:
@@ -280,7 +287,7 @@ def adopt(args):
         if kept is not None and kept[0] > state.steps:
             print(f"{point}: {args.series} holds a newer state (t = {kept[1]:g} s); kept")
         bank_cost(folder, point, store)
-        index_bank(args.banks, args.series, point, store, args.runs, series_description(args.series_dir, args.series))
+        index_bank(args.banks, args.series, point, store, args.runs, purpose)
         new = [r for r in mine if (point, round(float(r["t0"]), 6)) not in have]
         rows += new
         have.update({(point, round(float(r["t0"]), 6)): r for r in new})

@@ -52,7 +52,6 @@ from .windows import whole_windows
 
 OBSERVABLES = ("psi6", "psi6_null_p95", "psi6_local", "ll_contacts")
 SPAN_KEYS = ("psi6", "psi6_local", "ll_contacts", "above_null", "first_above_null", "stays_above_null", "S_max")
-PAIRS = (("lammps", "skip"), ("lammps", "step"), ("lammps", "granular"), ("step", "skip"))
 EPS = 1e-6  # of a window: a frame at t = k W (to rounding) opens window k
 
 
@@ -142,7 +141,7 @@ def span_summary(span):
     rows = [{"kind": "code", **r} for r in codes.to_dict("records")]
     by = {(r["state"], r["code"]): r for r in rows}
     for state in sorted(set(codes["state"])):
-        for a, b in PAIRS:
+        for a, b in dense.PAIRS:
             if (state, a) not in by or (state, b) not in by:
                 continue
             ra, rb = by[(state, a)], by[(state, b)]
